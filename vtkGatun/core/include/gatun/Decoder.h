@@ -1,0 +1,50 @@
+// Gatun core: the .gtn decoder (public API). Mirrors Encoder.h.
+#pragma once
+#include "gatun/Encoder.h"
+#include "gatun/Mesh.h"
+#include "gatun/Stats.h"
+#include "gatun/Status.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gatun {
+
+/// What a file holds, read from its header and metadata only (cheap: no connectivity decoded).
+struct ArrayInfo {
+  std::string name;
+  ScalarType type = ScalarType::Float32;
+  uint32_t components = 1;
+};
+
+struct FileInfo {
+  uint16_t versionMajor = 0, versionMinor = 0;
+  uint64_t points = 0, tets = 0, boundaryFaces = 0;
+  ScalarType pointType = ScalarType::Float32;
+  bool keepsOriginalOrder = false;
+  double bounds[6] = {0, 0, 0, 0, 0, 0}; // xmin xmax ymin ymax zmin zmax (0s when empty)
+  std::vector<ArrayInfo> pointArrays, cellArrays, fieldArrays;
+  std::vector<SectionSize> sections; // every section with its size and method
+  uint64_t fileBytes = 0;
+};
+
+/// Read and validate the header, section table, checksums and metadata.
+Status readInfo(const uint8_t* data, size_t size, FileInfo& info);
+
+struct DecoderOptions {
+  /// Arrays to decode by name; empty means all. (Selected arrays only; others are skipped.)
+  std::vector<std::string> pointArrays, cellArrays;
+  bool allArrays = true;
+  ProgressCallback progress;
+};
+
+/// Decode a complete .gtn byte stream into `mesh` (replacing its contents).
+Status decode(const uint8_t* data, size_t size, Mesh& mesh, const DecoderOptions& options = {},
+              DecodeStats* stats = nullptr);
+
+/// Whole-file helpers (the CLI, tests and benchmarks use them).
+Status readFile(const std::string& path, std::vector<uint8_t>& bytes);
+Status writeFile(const std::string& path, const std::vector<uint8_t>& bytes);
+
+} // namespace gatun

@@ -1,0 +1,81 @@
+// Gatun core: streaming decode. Hands out tetrahedra one at a time in decode order (boundary
+// first, then peeling inwards), each with its vertices and face adjacency, without building a mesh.
+// This is what the streaming ray caster consumes; Decoder.h's decode() is built on it too.
+#pragma once
+#include "gatun/Decoder.h"
+#include "gatun/Status.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gatun {
+
+/// What is on the far side of a tetrahedron's face, as known when the tetrahedron is emitted.
+enum class FaceKind : uint8_t {
+  Boundary = 0, // a boundary face: `id` is its index in TetStream::boundaryFaces()
+  Earlier = 1,  // shared with an earlier tetrahedron: `id` is that tetrahedron's stream index
+  Later = 2,    // shared with a tetrahedron not yet emitted (it will name this one as Earlier)
+  None = 3      // a face of a fallback ("raw") tetrahedron: adjacency is not tracked
+};
+
+struct FaceLink {
+  FaceKind kind = FaceKind::None;
+  uint64_t id = 0;
+};
+
+/// One decoded tetrahedron. Face k is the face opposite v[k]. The vertex order has the original
+/// orientation (sign of the volume) of the tetrahedron as written.
+struct StreamTet {
+  uint64_t index = 0;   // position in decode order, 0-based
+  uint32_t v[4] = {0, 0, 0, 0};
+  FaceLink face[4];
+};
+
+struct StreamOptions {
+  /// Point / cell arrays to decode alongside the tetrahedra, by name (empty: none).
+  std::vector<std::string> pointArrays, cellArrays;
+};
+
+/// A streaming decoder. The byte buffer given to open() must outlive the stream.
+/// Vertices are numbered in order of first appearance (the paper's implicit vertex table);
+/// all vertices of a tetrahedron are available when it is emitted.
+class TetStream {
+public:
+  TetStream();
+  ~TetStream();
+  TetStream(const TetStream&) = delete;
+  TetStream& operator=(const TetStream&) = delete;
+
+  /// Validate the file and decode the boundary surface (its vertices become available).
+  Status open(const uint8_t* data, size_t size, const StreamOptions& options = {});
+  const FileInfo& info() const;
+
+  /// Boundary triangles, 3 vertex ids each, in the order the decoder will attach tetrahedra.
+  const std::vector<uint32_t>& boundaryFaces() const;
+
+  /// Next tetrahedron; false at the end of the stream or on error (then status() says which).
+  bool next(StreamTet& tet);
+  const Status& status() const;
+  bool finished() const;
+
+  /// Vertices decoded so far; position(v) points at x,y,z (converted exactly to double).
+  uint32_t vertexCount() const;
+  const double* position(uint32_t v) const;
+  /// Value of selected point array `which` (index into StreamOptions::pointArrays), component c.
+  double pointValue(size_t which, uint32_t v, uint32_t c = 0) const;
+  /// Value of selected cell array `which` for the tetrahedron last returned by next().
+  double cellValue(size_t which, uint32_t c = 0) const;
+
+  /// Bytes held by the decoder now and at its peak (vertex table, cut border, queues, buffers).
+  uint64_t workingSetBytes() const;
+  uint64_t peakWorkingSetBytes() const;
+  uint64_t peakCutBorderFaces() const;
+
+  class Impl;
+private:
+  std::unique_ptr<Impl> P;
+};
+
+} // namespace gatun
