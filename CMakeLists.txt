@@ -55,7 +55,7 @@ elseif(GATUN_ENABLE_VTK)
     SOVERSION "0")
   vtk_module_wrap_python(
     MODULES ${gatun_modules}
-    TARGET Gatun::vtkGatunPython
+    TARGET Gatun::vtkGatunPythonModules
     WRAPPED_MODULES gatun_wrapped
     INSTALL_EXPORT GatunPython
     PYTHON_PACKAGE "vtkGatunPython"
