@@ -1,0 +1,306 @@
+#include "vtkGatunReader.h"
+
+#include "vtkGatunMeshAdapter.h"
+
+#include "vtkCallbackCommand.h"
+#include "vtkDataArraySelection.h"
+#include "vtkErrorCode.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkObjectFactory.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkUnstructuredGrid.h"
+
+#include "gatun/Decoder.h"
+
+#include <filesystem>
+#include <system_error>
+
+vtkStandardNewMacro(vtkGatunReader);
+
+namespace
+{
+// Names for a vtkDataArraySelection. Unnamed arrays cannot be selected by name, so they are
+// left out of the selection and always decoded.
+std::vector<const char*> SelectableNames(const std::vector<gatun::ArrayInfo>& arrays)
+{
+  std::vector<const char*> names;
+  for (const gatun::ArrayInfo& array : arrays)
+  {
+    if (!array.name.empty())
+    {
+      names.push_back(array.name.c_str());
+    }
+  }
+  return names;
+}
+
+bool AllEnabled(vtkDataArraySelection* selection)
+{
+  return selection->GetNumberOfArraysEnabled() == selection->GetNumberOfArrays();
+}
+
+std::vector<std::string> EnabledNames(vtkDataArraySelection* selection)
+{
+  // "" stands for the unnamed arrays, which the selection cannot switch off.
+  std::vector<std::string> names{ std::string() };
+  for (int i = 0; i < selection->GetNumberOfArrays(); ++i)
+  {
+    if (selection->GetArraySetting(i))
+    {
+      names.emplace_back(selection->GetArrayName(i));
+    }
+  }
+  return names;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+vtkGatunReader::vtkGatunReader()
+{
+  this->SetNumberOfInputPorts(0);
+  this->PointDataArraySelection = vtkDataArraySelection::New();
+  this->CellDataArraySelection = vtkDataArraySelection::New();
+  // A changed selection must re-execute the reader, as for every VTK reader with selections.
+  this->SelectionObserver = vtkCallbackCommand::New();
+  this->SelectionObserver->SetCallback(&vtkGatunReader::SelectionModified);
+  this->SelectionObserver->SetClientData(this);
+  this->PointDataArraySelection->AddObserver(vtkCommand::ModifiedEvent, this->SelectionObserver);
+  this->CellDataArraySelection->AddObserver(vtkCommand::ModifiedEvent, this->SelectionObserver);
+}
+
+//------------------------------------------------------------------------------
+vtkGatunReader::~vtkGatunReader()
+{
+  this->PointDataArraySelection->RemoveObserver(this->SelectionObserver);
+  this->CellDataArraySelection->RemoveObserver(this->SelectionObserver);
+  this->SelectionObserver->Delete();
+  this->PointDataArraySelection->Delete();
+  this->CellDataArraySelection->Delete();
+  this->SetFileName(nullptr);
+}
+
+//------------------------------------------------------------------------------
+void vtkGatunReader::SelectionModified(vtkObject*, unsigned long, void* clientData, void*)
+{
+  auto* self = static_cast<vtkGatunReader*>(clientData);
+  // Filling the selections from the file is not a user's change: it must not make the next
+  // Update run the reader again.
+  if (!self->UpdatingSelections)
+  {
+    self->Modified();
+  }
+}
+
+//------------------------------------------------------------------------------
+int vtkGatunReader::CanReadFile(const char* filename)
+{
+  std::vector<uint8_t> bytes;
+  gatun::FileInfo info;
+  return filename && gatun::readFile(filename, bytes) &&
+      gatun::readInfo(bytes.data(), bytes.size(), info)
+    ? 1
+    : 0;
+}
+
+//------------------------------------------------------------------------------
+bool vtkGatunReader::Fail(unsigned long code, const std::string& problem)
+{
+  vtkErrorMacro("Cannot read '" << (this->FileName ? this->FileName : "") << "': " << problem);
+  this->SetErrorCode(code);
+  return false;
+}
+
+//------------------------------------------------------------------------------
+std::string vtkGatunReader::FileKey() const
+{
+  std::error_code ec;
+  const std::filesystem::path path(this->FileName ? this->FileName : "");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec)
+  {
+    return std::string();
+  }
+  const auto time = std::filesystem::last_write_time(path, ec);
+  if (ec)
+  {
+    return std::string();
+  }
+  return path.string() + '\n' + std::to_string(size) + '\n' +
+    std::to_string(time.time_since_epoch().count());
+}
+
+//------------------------------------------------------------------------------
+bool vtkGatunReader::ReadBytes()
+{
+  this->Bytes.clear();
+  this->BytesKey.clear();
+  if (!this->FileName || !*this->FileName)
+  {
+    return this->Fail(vtkErrorCode::NoFileNameError, "no FileName was set.");
+  }
+  std::error_code ec;
+  if (!std::filesystem::exists(this->FileName, ec))
+  {
+    return this->Fail(vtkErrorCode::FileNotFoundError, "the file does not exist.");
+  }
+  const std::string key = this->FileKey();
+  gatun::Status status = gatun::readFile(this->FileName, this->Bytes);
+  if (!status)
+  {
+    this->Bytes.clear();
+    return this->Fail(vtkErrorCode::CannotOpenFileError, status.message());
+  }
+  this->BytesKey = key;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkGatunReader::UpdateSelections(const gatun::FileInfo& info)
+{
+  this->UpdatingSelections = true;
+  std::vector<const char*> names = SelectableNames(info.pointArrays);
+  this->PointDataArraySelection->SetArrays(names.data(), static_cast<int>(names.size()));
+  names = SelectableNames(info.cellArrays);
+  this->CellDataArraySelection->SetArrays(names.data(), static_cast<int>(names.size()));
+  this->UpdatingSelections = false;
+}
+
+//------------------------------------------------------------------------------
+int vtkGatunReader::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  this->SetErrorCode(vtkErrorCode::NoError);
+  if (!this->ReadBytes())
+  {
+    return 0;
+  }
+  gatun::FileInfo info;
+  gatun::Status status = gatun::readInfo(this->Bytes.data(), this->Bytes.size(), info);
+  if (!status)
+  {
+    this->Bytes.clear();
+    return this->Fail(vtkGatunMeshAdapter::ErrorCodeFor(status.code()), status.message());
+  }
+  this->UpdateSelections(info);
+  outputVector->GetInformationObject(0)->Set(
+    vtkAlgorithm::CAN_HANDLE_PIECE_REQUEST(), 1);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+bool vtkGatunReader::Decode(vtkUnstructuredGrid* output)
+{
+  gatun::DecoderOptions options;
+  options.allArrays =
+    AllEnabled(this->PointDataArraySelection) && AllEnabled(this->CellDataArraySelection);
+  if (!options.allArrays)
+  {
+    options.pointArrays = EnabledNames(this->PointDataArraySelection);
+    options.cellArrays = EnabledNames(this->CellDataArraySelection);
+  }
+  options.progress = [this](double fraction) {
+    this->UpdateProgress(fraction);
+    return !this->GetAbortExecute();
+  };
+  gatun::Mesh mesh;
+  gatun::DecodeStats stats;
+  gatun::Status status =
+    gatun::decode(this->Bytes.data(), this->Bytes.size(), mesh, options, &stats);
+  std::vector<uint8_t>().swap(this->Bytes); // give the file's memory back before building VTK's
+  this->BytesKey.clear();
+  if (!status)
+  {
+    return this->Fail(vtkGatunMeshAdapter::ErrorCodeFor(status.code()), status.message());
+  }
+  std::string problem;
+  if (!vtkGatunMeshAdapter::FromMesh(mesh, output, problem))
+  {
+    output->Initialize();
+    return this->Fail(vtkErrorCode::FileFormatError, problem);
+  }
+  this->LastNumberOfPoints = stats.points;
+  this->LastNumberOfTetrahedra = stats.tets;
+  this->LastPeakWorkingSetBytes = stats.peakWorkingSetBytes;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+int vtkGatunReader::RequestData(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outInfo);
+  output->Initialize();
+  const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
+    : 0;
+  if (piece > 0)
+  {
+    // The whole mesh goes to piece 0; decoding it again for other pieces would only cost time.
+    std::vector<uint8_t>().swap(this->Bytes);
+    this->BytesKey.clear();
+    return 1;
+  }
+  this->SetErrorCode(vtkErrorCode::NoError);
+  if ((this->Bytes.empty() || this->BytesKey != this->FileKey()) && !this->ReadBytes())
+  {
+    return 0;
+  }
+  return this->Decode(output) ? 1 : 0;
+}
+
+//------------------------------------------------------------------------------
+int vtkGatunReader::GetNumberOfPointArrays()
+{
+  return this->PointDataArraySelection->GetNumberOfArrays();
+}
+
+const char* vtkGatunReader::GetPointArrayName(int index)
+{
+  return this->PointDataArraySelection->GetArrayName(index);
+}
+
+int vtkGatunReader::GetPointArrayStatus(const char* name)
+{
+  return this->PointDataArraySelection->ArrayIsEnabled(name);
+}
+
+void vtkGatunReader::SetPointArrayStatus(const char* name, int status)
+{
+  this->PointDataArraySelection->SetArraySetting(name, status);
+}
+
+int vtkGatunReader::GetNumberOfCellArrays()
+{
+  return this->CellDataArraySelection->GetNumberOfArrays();
+}
+
+const char* vtkGatunReader::GetCellArrayName(int index)
+{
+  return this->CellDataArraySelection->GetArrayName(index);
+}
+
+int vtkGatunReader::GetCellArrayStatus(const char* name)
+{
+  return this->CellDataArraySelection->ArrayIsEnabled(name);
+}
+
+void vtkGatunReader::SetCellArrayStatus(const char* name, int status)
+{
+  this->CellDataArraySelection->SetArraySetting(name, status);
+}
+
+//------------------------------------------------------------------------------
+void vtkGatunReader::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "PointDataArraySelection:\n";
+  this->PointDataArraySelection->PrintSelf(os, indent.GetNextIndent());
+  os << indent << "CellDataArraySelection:\n";
+  this->CellDataArraySelection->PrintSelf(os, indent.GetNextIndent());
+  os << indent << "LastNumberOfPoints: " << this->LastNumberOfPoints << "\n";
+  os << indent << "LastNumberOfTetrahedra: " << this->LastNumberOfTetrahedra << "\n";
+  os << indent << "LastPeakWorkingSetBytes: " << this->LastPeakWorkingSetBytes << "\n";
+}
