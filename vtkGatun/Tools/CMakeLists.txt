@@ -1,0 +1,18 @@
+# The `gatun` command-line tool: compress, decompress, info, verify.
+add_executable(gatun gatun.cxx)
+# It speaks both VTK (reading .vtu/.vtk/Exodus, writing .vtu) and the core (in-memory round trips
+# for `verify`, section sizes for `info`), so it links the module and the core directly.
+target_link_libraries(gatun PRIVATE
+  Gatun::vtkGatun
+  gatun_core
+  VTK::CommonCore
+  VTK::CommonDataModel
+  VTK::CommonExecutionModel
+  VTK::FiltersCore
+  VTK::IOLegacy
+  VTK::IOXML
+  VTK::IOExodus)
+set_target_properties(gatun PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+# VTK's object factories (e.g. for the Exodus reader's dependencies) register through autoinit.
+vtk_module_autoinit(TARGETS gatun MODULES VTK::IOLegacy VTK::IOXML VTK::IOExodus)
+install(TARGETS gatun RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
