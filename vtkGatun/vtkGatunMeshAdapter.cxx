@@ -76,7 +76,8 @@ int ToVTKType(ScalarType type)
     case ScalarType::UInt32:
       return VTK_TYPE_UINT32;
     case ScalarType::Int64:
-      return VTK_TYPE_INT64;
+      // vtkIdTypeArray: what VTK filters expect of global ids and original-id arrays.
+      return sizeof(vtkIdType) == 8 ? VTK_ID_TYPE : VTK_TYPE_INT64;
     case ScalarType::UInt64:
       return VTK_TYPE_UINT64;
     case ScalarType::Float32:

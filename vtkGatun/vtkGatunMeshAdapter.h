@@ -13,8 +13,8 @@
  * - point ids must fit in 32 bits.
  *
  * VTK types that share a width come back as one VTK type: char and signed char as signed char,
- * long, long long and vtkIdType as long long (VTK_TYPE_INT64), unsigned long as unsigned long
- * long. The values are the same bits.
+ * long, long long and vtkIdType as vtkIdType (what VTK filters expect of id arrays), unsigned
+ * long as unsigned long long. The values are the same bits.
  *
  * This class is private to the module (not wrapped for Python): its interface is gatun::Mesh.
  */

@@ -9,6 +9,8 @@ target_link_libraries(gatun PRIVATE
   VTK::CommonDataModel
   VTK::CommonExecutionModel
   VTK::FiltersCore
+  VTK::FiltersGeneral
+  VTK::IOParallelXML
   VTK::IOLegacy
   VTK::IOXML
   VTK::IOExodus)

@@ -84,7 +84,15 @@ public:
   static ToolOutputWindow* New();
   vtkTypeMacro(ToolOutputWindow, vtkOutputWindow);
 
-  void DisplayErrorText(const char* text) override { this->Errors.push_back(Strip(text)); }
+  void DisplayErrorText(const char* text) override
+  {
+    const std::string message = Strip(text);
+    // The executive's echo of a failed request adds nothing to the algorithm's own message.
+    if (message.find("returned failure for request") == std::string::npos)
+    {
+      this->Errors.push_back(message);
+    }
+  }
   void DisplayWarningText(const char* text) override
   {
     std::cerr << "gatun: warning: " << Strip(text) << "\n";
@@ -98,7 +106,8 @@ public:
     std::string joined;
     for (const std::string& e : this->Errors)
     {
-      joined += (joined.empty() ? "" : "; ") + e;
+      const bool sentence = !joined.empty() && joined.back() == '.';
+      joined += (joined.empty() ? "" : sentence ? " " : "; ") + e;
     }
     this->Errors.clear();
     return joined;
@@ -305,7 +314,15 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadGrid(const std::string& path)
   }
   if (!errors.empty())
   {
-    Fail(path, "cannot read: " + errors);
+    // vtkGatunReader names the file itself; most other readers do not.
+    if (errors.find(path) != std::string::npos)
+    {
+      std::cerr << "gatun: " << errors << "\n";
+    }
+    else
+    {
+      Fail(path, "cannot read: " + errors);
+    }
     return nullptr;
   }
   vtkSmartPointer<vtkUnstructuredGrid> grid = vtkUnstructuredGrid::SafeDownCast(data);
@@ -539,12 +556,21 @@ int Compress(const Arguments& args)
   const std::string errors = Output()->TakeErrors();
   if (!ok || !errors.empty())
   {
-    return Fail(out, errors.empty() ? "writing failed" : errors);
+    // vtkGatunWriter's messages already name the file.
+    std::cerr << "gatun: " << (errors.empty() ? "cannot write '" + out + "'" : errors) << "\n";
+    return ExitError;
   }
-  std::error_code ec;
-  const auto bytes = std::filesystem::file_size(out, ec);
-  std::cout << out << ": " << grid->GetNumberOfPoints() << " points, " << grid->GetNumberOfCells()
-            << " cells, " << (ec ? 0 : bytes) << " bytes\n";
+  std::vector<uint8_t> bytes;
+  gatun::FileInfo info;
+  gatun::Status status = gatun::readFile(out, bytes);
+  status = status ? gatun::readInfo(bytes.data(), bytes.size(), info) : status;
+  if (!status)
+  {
+    return Fail(out, "the file just written does not read back: " + status.message());
+  }
+  std::cout << in << " -> " << out << ": " << info.points << " points, " << info.tets
+            << " tetrahedra, " << info.fileBytes << " bytes ("
+            << BitsPerTet(info.fileBytes, info.tets) << " bits/tet)\n";
   return ExitOk;
 }
 
