@@ -12,6 +12,10 @@ add_library(gatun_core STATIC
   src/Container.cpp
   src/Mesh.cpp
   src/RangeCoder.cpp
+  src/ApexCoder.cpp
+  src/MetaSection.cpp
+  src/StatsReport.cpp
+  src/TetGeometry.cpp
   src/ResidualCoder.cpp
   src/GenericCompressor.cpp
   src/SurfaceCutBorder.cpp

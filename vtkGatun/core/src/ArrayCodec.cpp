@@ -1,1 +1,198 @@
-// placeholder: being written
+#include "ArrayCodec.h"
+
+#include "GenericCompressor.h"
+#include "ScalarKeys.h"
+
+#include <cstring>
+
+namespace gatun {
+namespace {
+
+/// Range-codes residuals of `n` tuples given a prediction callback; returns the payload.
+template <typename T, typename PredFn>
+std::vector<uint8_t> codeResiduals(const uint8_t* values, size_t n, uint32_t comps, uint8_t predictorId, PredFn&& pred) {
+  std::vector<uint8_t> out;
+  out.push_back(predictorId);
+  RangeEncoder rc(out);
+  auto model = std::make_unique<ResidualModel>();
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t c = 0; c < comps; ++c) {
+      T actual;
+      std::memcpy(&actual, values + (i * comps + c) * sizeof(T), sizeof(T));
+      T predicted = KeyTraits<T>::fromDouble(pred(i, c));
+      model->encode(rc, c, zigzag(KeyTraits<T>::residual(actual, predicted)));
+    }
+  rc.finish();
+  return out;
+}
+
+/// Keeps the smallest candidate coding.
+struct Best {
+  Section s;
+  bool set = false;
+  void offer(Method m, std::vector<uint8_t>&& payload) {
+    if (!set || payload.size() < s.payload.size()) {
+      s.method = m;
+      s.payload = std::move(payload);
+      set = true;
+    }
+  }
+};
+
+void offerGeneric(Best& best, const std::vector<uint8_t>& storageOrder, size_t width) {
+  std::vector<uint8_t> shuffled(storageOrder.size());
+  shuffleBytes(storageOrder.data(), storageOrder.size() / width, width, shuffled.data());
+  for (Method m : {Method::Zstd, Method::Lzma}) {
+    std::vector<uint8_t> out;
+    if (compressGeneric(m, shuffled, out)) best.offer(m, std::move(out));
+  }
+}
+
+template <typename T>
+Section encodePointArrayT(const DataArray& a, const PointTrace& tr, const ArrayEncodeChoice& choice) {
+  const auto& origOf = *tr.origOf;
+  const auto& st = *tr.stencils;
+  const uint32_t comps = a.components;
+  const size_t n = origOf.size(), tuple = comps * sizeof(T);
+  std::vector<uint8_t> dec(n * tuple);
+  for (size_t d = 0; d < n; ++d) std::memcpy(&dec[d * tuple], &a.bytes[size_t(origOf[d]) * tuple], tuple);
+  const uint8_t* dv = dec.data();
+  auto at = [&](uint32_t v, uint32_t c) { return toDouble<T>(dv + (size_t(v) * comps + c) * sizeof(T)); };
+  Best best;
+  for (int p = 0; p < kPredictorCount; ++p) {
+    if (Predictor(p) == Predictor::LinearFit && !choice.allowLinearFit) continue;
+    auto payload = codeResiduals<T>(dv, n, comps, uint8_t(p), [&](size_t d, uint32_t c) {
+      const Stencil& s = st[d];
+      return predict(s, Predictor(p), [&](int i) { return at(s.v[i], c); },
+                     [&](int i) { return &(*tr.positions)[3 * size_t(i == 4 ? uint32_t(d) : s.v[i])]; });
+    });
+    best.offer(Method::RangeCoded, std::move(payload));
+  }
+  if (choice.tryGeneric && n) offerGeneric(best, choice.keepOrder ? a.bytes : dec, sizeof(T));
+  return best.s;
+}
+
+template <typename T>
+Section encodeCellArrayT(const DataArray& a, const std::vector<uint32_t>& order, const ArrayEncodeChoice& choice) {
+  const uint32_t comps = a.components;
+  const size_t n = order.size(), tuple = comps * sizeof(T);
+  std::vector<uint8_t> dec(n * tuple);
+  for (size_t t = 0; t < n; ++t) std::memcpy(&dec[t * tuple], &a.bytes[size_t(order[t]) * tuple], tuple);
+  const uint8_t* dv = dec.data();
+  Best best;
+  best.offer(Method::RangeCoded, codeResiduals<T>(dv, n, comps, 0, [&](size_t t, uint32_t c) {
+               return t ? toDouble<T>(dv + ((t - 1) * comps + c) * sizeof(T)) : 0.0;
+             }));
+  if (choice.tryGeneric && n) offerGeneric(best, choice.keepOrder ? a.bytes : dec, sizeof(T));
+  return best.s;
+}
+
+Status initGeneric(const SectionView& s, size_t expected, size_t width, std::vector<uint8_t>& buf) {
+  std::vector<uint8_t> shuffled;
+  Status st = decompressGeneric(s.method, s.data, s.size, expected, shuffled);
+  if (!st) return st;
+  buf.resize(expected);
+  unshuffleBytes(shuffled.data(), expected / width, width, buf.data());
+  return Status::ok();
+}
+
+} // namespace
+
+Section encodePointArray(const DataArray& a, const PointTrace& trace, const ArrayEncodeChoice& choice) {
+  return dispatchScalar(a.type, [&](auto v) { return encodePointArrayT<decltype(v)>(a, trace, choice); });
+}
+
+Section encodeCellArray(const DataArray& a, const std::vector<uint32_t>& order, const ArrayEncodeChoice& choice) {
+  return dispatchScalar(a.type, [&](auto v) { return encodeCellArrayT<decltype(v)>(a, order, choice); });
+}
+
+// ---- point arrays -------------------------------------------------------------------------
+
+Status PointArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t comps, uint64_t points, bool originalOrder) {
+  Type = type;
+  Comps = comps;
+  Width = scalarSize(type);
+  Buf.clear();
+  if (s.method == Method::RangeCoded) {
+    if (s.size < 1 || s.data[0] >= kPredictorCount) return {StatusCode::Corrupt, "unknown predictor in array section"};
+    Predictive = true;
+    OriginalOrder = false;
+    Pred = Predictor(s.data[0]);
+    Rc.reset(s.data + 1, s.size - 1);
+    Model = std::make_unique<ResidualModel>();
+    return Status::ok();
+  }
+  Predictive = false;
+  OriginalOrder = originalOrder;
+  return initGeneric(s, size_t(points) * comps * Width, Width, Buf);
+}
+
+template <typename T>
+void PointArrayDecoder::decodeVertexT(uint32_t d, const Stencil& st, const std::function<const double*(int)>& pos) {
+  const size_t base = size_t(d) * Comps;
+  Buf.resize((base + Comps) * sizeof(T));
+  const uint8_t* bv = Buf.data();
+  for (uint32_t c = 0; c < Comps; ++c) {
+    double p = predict(st, Pred, [&](int i) { return toDouble<T>(bv + (size_t(st.v[i]) * Comps + c) * sizeof(T)); }, pos);
+    T v = KeyTraits<T>::apply(KeyTraits<T>::fromDouble(p), unzigzag(Model->decode(Rc, c)));
+    std::memcpy(Buf.data() + (base + c) * sizeof(T), &v, sizeof(T));
+  }
+}
+
+void PointArrayDecoder::decodeVertex(uint32_t d, const Stencil& st, const std::function<const double*(int)>& pos) {
+  if (!Predictive) return;
+  dispatchScalar(Type, [&](auto v) { decodeVertexT<decltype(v)>(d, st, pos); });
+}
+
+double PointArrayDecoder::value(uint64_t idx, uint32_t c) const {
+  const uint8_t* p = Buf.data() + (size_t(idx) * Comps + c) * Width;
+  return dispatchScalar(Type, [&](auto v) { return toDouble<decltype(v)>(p); });
+}
+
+// ---- cell arrays --------------------------------------------------------------------------
+
+Status CellArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t comps, uint64_t cells, bool originalOrder,
+                              bool retainAll) {
+  Type = type;
+  Comps = comps;
+  Width = scalarSize(type);
+  RetainAll = retainAll;
+  Buf.clear();
+  if (s.method == Method::RangeCoded) {
+    if (s.size < 1 || s.data[0] != 0) return {StatusCode::Corrupt, "unknown predictor in cell array section"};
+    Predictive = true;
+    OriginalOrder = false;
+    Rc.reset(s.data + 1, s.size - 1);
+    Model = std::make_unique<ResidualModel>();
+    return Status::ok();
+  }
+  Predictive = false;
+  OriginalOrder = originalOrder;
+  return initGeneric(s, size_t(cells) * comps * Width, Width, Buf);
+}
+
+template <typename T> void CellArrayDecoder::decodeTetT(uint64_t t) {
+  // Retaining everything (full decode) or only the last tuple (streaming).
+  size_t slot = RetainAll ? size_t(t) : (t ? 1 : 0);
+  if (!RetainAll && t > 1) std::memmove(Buf.data(), Buf.data() + Comps * sizeof(T), Comps * sizeof(T));
+  size_t base = slot * Comps;
+  Buf.resize((base + Comps) * sizeof(T));
+  for (uint32_t c = 0; c < Comps; ++c) {
+    double p = slot ? toDouble<T>(Buf.data() + (base - Comps + c) * sizeof(T)) : 0.0;
+    T v = KeyTraits<T>::apply(KeyTraits<T>::fromDouble(p), unzigzag(Model->decode(Rc, c)));
+    std::memcpy(Buf.data() + (base + c) * sizeof(T), &v, sizeof(T));
+  }
+}
+
+void CellArrayDecoder::decodeTet(uint64_t t) {
+  if (!Predictive) return;
+  dispatchScalar(Type, [&](auto v) { decodeTetT<decltype(v)>(t); });
+}
+
+double CellArrayDecoder::value(uint64_t t, uint64_t orig, uint32_t c) const {
+  size_t idx = !Predictive ? size_t(OriginalOrder ? orig : t) : (RetainAll ? size_t(t) : (t ? 1 : 0));
+  const uint8_t* p = Buf.data() + (idx * Comps + c) * Width;
+  return dispatchScalar(Type, [&](auto v) { return toDouble<decltype(v)>(p); });
+}
+
+} // namespace gatun

@@ -1,1 +1,168 @@
-// placeholder: being written
+#include "TetCutBorder.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace gatun {
+
+// Estimated in O(1) (list heads plus the entries of open elements, with vector slack) so the
+// working set can be sampled often.
+uint64_t VertexLists::bytes(size_t entries) const {
+  return Lists.capacity() * sizeof(Lists[0]) + entries * sizeof(uint32_t) * 3 / 2;
+}
+
+namespace {
+
+inline void sort3(uint32_t& a, uint32_t& b, uint32_t& c) {
+  if (a > b) std::swap(a, b);
+  if (b > c) std::swap(b, c);
+  if (a > b) std::swap(a, b);
+}
+
+inline bool hasVertex(const OpenFace& f, uint32_t x) { return f.v[0] == x || f.v[1] == x || f.v[2] == x; }
+
+inline uint32_t thirdVertex(const OpenFace& f, uint32_t x, uint32_t y) {
+  for (uint32_t w : f.v)
+    if (w != x && w != y) return w;
+  return kNoVertex;
+}
+
+} // namespace
+
+uint32_t TetCutBorder::newFace(const uint32_t v[3], uint32_t creator, uint32_t opposite, bool boundary) {
+  uint32_t id;
+  if (!FreeSlots.empty()) {
+    id = FreeSlots.back();
+    FreeSlots.pop_back();
+  } else {
+    id = uint32_t(Faces.size());
+    Faces.emplace_back();
+  }
+  OpenFace& f = Faces[id];
+  f.v[0] = v[0];
+  f.v[1] = v[1];
+  f.v[2] = v[2];
+  f.creator = creator;
+  f.opposite = opposite;
+  f.boundary = boundary;
+  f.open = true;
+  f.queued = true;
+  for (uint32_t w : f.v) Lists.add(w, id);
+  Queue.push(id);
+  PeakOpen = std::max(PeakOpen, ++OpenCount);
+  return id;
+}
+
+void TetCutBorder::addBoundaryFace(const uint32_t v[3], uint32_t boundaryIndex) {
+  uint32_t s[3] = {v[0], v[1], v[2]};
+  sort3(s[0], s[1], s[2]);
+  newFace(s, boundaryIndex, kNoVertex, true);
+}
+
+void TetCutBorder::release(uint32_t id) { FreeSlots.push_back(id); }
+
+void TetCutBorder::close(uint32_t id) {
+  OpenFace& f = Faces[id];
+  f.open = false;
+  for (uint32_t w : f.v) Lists.remove(w, id);
+  --OpenCount;
+  if (!f.queued) release(id);
+}
+
+bool TetCutBorder::popOpenFace(uint32_t& id) {
+  while (!Queue.empty()) {
+    id = Queue.pop();
+    Faces[id].queued = false;
+    if (Faces[id].open) return true;
+    release(id);
+  }
+  return false;
+}
+
+uint32_t TetCutBorder::findOpen(uint32_t a, uint32_t b, uint32_t c) {
+  // Scan the shortest of the three vertex lists.
+  const std::vector<uint32_t>* l = &Lists.at(a);
+  if (Lists.at(b).size() < l->size()) l = &Lists.at(b);
+  if (Lists.at(c).size() < l->size()) l = &Lists.at(c);
+  Work += l->size();
+  for (uint32_t id : *l) {
+    const OpenFace& f = Faces[id];
+    if (f.v[0] == a && f.v[1] == b && f.v[2] == c) return id;
+  }
+  return kNoTet;
+}
+
+void TetCutBorder::faceCandidates(uint32_t face, std::vector<Candidate>& out) {
+  out.clear();
+  const OpenFace& cur = Faces[face];
+  const uint32_t edges[3][2] = {{cur.v[0], cur.v[1]}, {cur.v[1], cur.v[2]}, {cur.v[0], cur.v[2]}};
+  for (const auto& e : edges) {
+    const auto& la = Lists.at(e[0]);
+    const auto& lb = Lists.at(e[1]);
+    const auto& l = la.size() <= lb.size() ? la : lb;
+    Work += l.size();
+    for (uint32_t id : l) {
+      if (id == face) continue;
+      const OpenFace& g = Faces[id];
+      if (!hasVertex(g, e[0]) || !hasVertex(g, e[1])) continue;
+      uint32_t w = thirdVertex(g, e[0], e[1]);
+      auto it = std::find_if(out.begin(), out.end(), [w](const Candidate& c) { return c.vertex == w; });
+      if (it == out.end()) out.push_back({w, 1});
+      else ++it->score;
+    }
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+}
+
+void TetCutBorder::vertexCandidates(uint32_t face, const std::vector<Candidate>& faceCands,
+                                    std::vector<uint32_t>& out) {
+  out.clear();
+  const OpenFace& cur = Faces[face];
+  for (uint32_t x : cur.v) {
+    Work += Lists.at(x).size();
+    for (uint32_t id : Lists.at(x)) {
+      if (id == face) continue;
+      for (uint32_t w : Faces[id].v) {
+        if (hasVertex(cur, w)) continue;
+        if (std::any_of(faceCands.begin(), faceCands.end(), [w](const Candidate& c) { return c.vertex == w; })) continue;
+        if (std::find(out.begin(), out.end(), w) == out.end()) out.push_back(w);
+      }
+    }
+  }
+}
+
+FaceOutcome TetCutBorder::touch(uint32_t a, uint32_t b, uint32_t c, uint32_t tet, uint32_t opposite) {
+  sort3(a, b, c);
+  uint32_t id = findOpen(a, b, c);
+  if (id != kNoTet) {
+    FaceOutcome o{true, Faces[id].boundary, Faces[id].creator};
+    close(id);
+    return o;
+  }
+  const uint32_t v[3] = {a, b, c};
+  newFace(v, tet, opposite, false);
+  return {false, false, kNoTet};
+}
+
+void TetCutBorder::attach(uint32_t face, uint32_t apex, uint32_t tet, FaceOutcome outcome[3]) {
+  const uint32_t a = Faces[face].v[0], b = Faces[face].v[1], c = Faces[face].v[2];
+  outcome[0] = touch(apex, b, c, tet, a);
+  outcome[1] = touch(a, apex, c, tet, b);
+  outcome[2] = touch(a, b, apex, tet, c);
+  close(face);
+}
+
+void TetCutBorder::closeTerminal(uint32_t face) { close(face); }
+
+void TetCutBorder::attachSeed(const uint32_t v[4], uint32_t tet, FaceOutcome outcome[4]) {
+  outcome[0] = touch(v[1], v[2], v[3], tet, v[0]);
+  outcome[1] = touch(v[0], v[2], v[3], tet, v[1]);
+  outcome[2] = touch(v[0], v[1], v[3], tet, v[2]);
+  outcome[3] = touch(v[0], v[1], v[2], tet, v[3]);
+}
+
+uint64_t TetCutBorder::workingSetBytes() const {
+  return Faces.capacity() * sizeof(OpenFace) + FreeSlots.capacity() * 4 + Lists.bytes(3 * OpenCount) + Queue.bytes();
+}
+
+} // namespace gatun

@@ -37,6 +37,8 @@ struct DecoderOptions {
   std::vector<std::string> pointArrays, cellArrays;
   bool allArrays = true;
   ProgressCallback progress;
+  /// Off only for fuzzing: lets mutated inputs reach the section decoders.
+  bool verifyChecksums = true;
 };
 
 /// Decode a complete .gtn byte stream into `mesh` (replacing its contents).

@@ -60,9 +60,9 @@ public:
   const Status& status() const;
   bool finished() const;
 
-  /// Vertices decoded so far; position(v) points at x,y,z (converted exactly to double).
+  /// Vertices decoded so far; position(v) gives x,y,z (converted exactly to double).
   uint32_t vertexCount() const;
-  const double* position(uint32_t v) const;
+  void position(uint32_t v, double xyz[3]) const;
   /// Value of selected point array `which` (index into StreamOptions::pointArrays), component c.
   double pointValue(size_t which, uint32_t v, uint32_t c = 0) const;
   /// Value of selected cell array `which` for the tetrahedron last returned by next().

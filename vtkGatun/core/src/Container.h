@@ -1,0 +1,54 @@
+// The .gtn container: magic, version, section table with a CRC-32 per section (FORMAT.md §2).
+#pragma once
+#include "gatun/Status.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gatun {
+
+constexpr uint16_t kVersionMajor = 1;
+constexpr uint16_t kVersionMinor = 0;
+constexpr uint8_t kMagic[8] = {0x89, 'G', 'T', 'N', '\r', '\n', 0x1A, '\n'};
+constexpr size_t kHeaderBytes = 24;
+constexpr size_t kSectionEntryBytes = 32;
+constexpr uint32_t kMaxSections = 1u << 16;
+
+/// Section kinds. Values are part of the format.
+enum class SectionKind : uint8_t {
+  Meta = 1, Surface = 2, Tets = 3, Geometry = 4, PointArray = 5, CellArray = 6,
+  FieldData = 7, PointOrder = 8, CellOrder = 9, TetVertexOrder = 10
+};
+
+/// How a section's payload is coded. Values are part of the format.
+enum class Method : uint8_t {
+  RangeCoded = 0, // the codec's own adaptive range coding (connectivity, predictive arrays)
+  Zstd = 1,       // byte-shuffled values, zstd frame
+  Lzma = 2,       // byte-shuffled values, raw .xz stream
+  Raw = 3         // stored
+};
+const char* methodName(Method m);
+
+struct Section {
+  SectionKind kind = SectionKind::Meta;
+  Method method = Method::Raw;
+  uint32_t index = 0; // array index for PointArray / CellArray
+  std::vector<uint8_t> payload;
+};
+
+struct SectionView {
+  SectionKind kind;
+  Method method;
+  uint32_t index;
+  const uint8_t* data;
+  size_t size;
+};
+
+void writeContainer(const std::vector<Section>& sections, std::vector<uint8_t>& out);
+/// Parses the header and table; checks bounds and (if asked) every CRC.
+Status parseContainer(const uint8_t* data, size_t size, bool verifyChecksums,
+                      std::vector<SectionView>& sections);
+bool hasMagic(const uint8_t* data, size_t size);
+
+} // namespace gatun

@@ -1,0 +1,65 @@
+#include "TetGeometry.h"
+
+#include "ScalarKeys.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+namespace gatun {
+
+void dispatchPositions(const DataArray& points, const std::vector<uint32_t>& origOf, std::vector<double>& pos) {
+  pos.resize(3 * origOf.size());
+  dispatchScalar(points.type, [&](auto t) {
+    using T = decltype(t);
+    const uint8_t* src = points.bytes.data();
+    for (size_t d = 0; d < origOf.size(); ++d)
+      for (int k = 0; k < 3; ++k) pos[3 * d + k] = toDouble<T>(src + (size_t(origOf[d]) * 3 + k) * sizeof(T));
+    return 0;
+  });
+}
+
+void computeBounds(const std::vector<double>& pos, double b[6]) {
+  for (int k = 0; k < 3; ++k) {
+    b[2 * k] = pos.empty() ? 0.0 : std::numeric_limits<double>::infinity();
+    b[2 * k + 1] = pos.empty() ? 0.0 : -std::numeric_limits<double>::infinity();
+  }
+  for (size_t i = 0; i < pos.size(); i += 3)
+    for (int k = 0; k < 3; ++k) {
+      b[2 * k] = std::min(b[2 * k], pos[i + k]);
+      b[2 * k + 1] = std::max(b[2 * k + 1], pos[i + k]);
+    }
+}
+
+int volumeSign(const double* a, const double* b, const double* c, const double* d) {
+  const double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+  const double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+  const double wx = d[0] - a[0], wy = d[1] - a[1], wz = d[2] - a[2];
+  const double det = ux * (vy * wz - vz * wy) - uy * (vx * wz - vz * wx) + uz * (vx * wy - vy * wx);
+  return (det > 0) - (det < 0);
+}
+
+int volumeSign(const std::vector<double>& p, const uint32_t v[4]) {
+  return volumeSign(&p[3 * size_t(v[0])], &p[3 * size_t(v[1])], &p[3 * size_t(v[2])], &p[3 * size_t(v[3])]);
+}
+
+unsigned permutationParity(const uint32_t from[4], const uint32_t to[4]) {
+  int idx[4];
+  for (int k = 0; k < 4; ++k) idx[k] = int(std::find(from, from + 4, to[k]) - from);
+  unsigned inv = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) inv += idx[i] > idx[j];
+  return inv & 1;
+}
+
+void sortByOriginal(const uint32_t v[4], const std::vector<uint32_t>& origOf, uint32_t s[4]) {
+  std::memcpy(s, v, 4 * sizeof(uint32_t));
+  std::sort(s, s + 4, [&](uint32_t x, uint32_t y) { return origOf[x] < origOf[y]; });
+}
+
+uint32_t orderReference(const Stencil& s, const std::vector<uint32_t>& origOf, size_t d) {
+  if (s.kind != StencilKind::None) return origOf[s.v[0]];
+  return d ? origOf[d - 1] : 0;
+}
+
+} // namespace gatun

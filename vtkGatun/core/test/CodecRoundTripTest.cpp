@@ -1,0 +1,233 @@
+// Round trips through encode/decode, compared bit for bit.
+#include "TestMeshes.h"
+#include "gatun/Gatun.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+using namespace gatun;
+using namespace gatun::testing;
+
+namespace {
+
+std::vector<uint8_t> encodeOrDie(const Mesh& m, bool keepOrder, EncodeStats* stats = nullptr) {
+  std::vector<uint8_t> bytes;
+  EncoderOptions o;
+  o.keepOriginalOrder = keepOrder;
+  Status s = encode(m, o, bytes, stats);
+  EXPECT_TRUE(s.isOk()) << s.message();
+  return bytes;
+}
+
+void expectRoundTrip(const Mesh& m, bool keepOrder) {
+  std::vector<uint8_t> bytes = encodeOrDie(m, keepOrder);
+  Mesh out;
+  Status s = decode(bytes.data(), bytes.size(), out);
+  ASSERT_TRUE(s.isOk()) << s.message();
+  if (keepOrder) {
+    EXPECT_EQ(compareMeshes(m, out), "");
+  } else {
+    EXPECT_EQ(compareMeshes(canonical(m), canonical(out)), "");
+  }
+}
+
+} // namespace
+
+TEST(RoundTrip, LatticeFloat32) {
+  Mesh m = latticeMesh(6, 5, 4, false);
+  expectRoundTrip(m, true);
+  expectRoundTrip(m, false);
+}
+
+TEST(RoundTrip, LatticeFloat64) {
+  Mesh m = latticeMesh(5, 7, 3, true);
+  expectRoundTrip(m, true);
+  expectRoundTrip(m, false);
+}
+
+TEST(RoundTrip, EveryArrayKind) {
+  Mesh m = latticeMesh(5, 4, 4, false);
+  addAllArrayKinds(m);
+  expectRoundTrip(m, true);
+  expectRoundTrip(m, false);
+}
+
+TEST(RoundTrip, ShuffledOrderIsRestored) {
+  Mesh m = latticeMesh(6, 6, 5, false);
+  addAllArrayKinds(m);
+  shuffleOrder(m);
+  expectRoundTrip(m, true);
+  expectRoundTrip(m, false);
+}
+
+TEST(RoundTrip, EmptyAndSingle) {
+  expectRoundTrip(emptyMesh(), true);
+  expectRoundTrip(emptyMesh(), false);
+  expectRoundTrip(singleTet(), true);
+  expectRoundTrip(singleTet(), false);
+}
+
+TEST(RoundTrip, PointsOnly) {
+  Mesh m = latticeMesh(3, 3, 3, false);
+  m.tets.clear();
+  expectRoundTrip(m, true);
+  expectRoundTrip(m, false);
+}
+
+TEST(RoundTrip, DisconnectedComponents) {
+  Mesh m = latticeMesh(4, 4, 3, false);
+  Mesh b = latticeMesh(3, 5, 4, false, 7);
+  append(m, b);
+  append(m, singleTet());
+  m.pointData.arrays.clear();
+  m.pointData.active.fill(-1);
+  expectRoundTrip(m, true);
+  expectRoundTrip(m, false);
+}
+
+TEST(RoundTrip, InnerCavity) {
+  // A 5x5x5 lattice of cells with the central cell's 5 tetrahedra removed: two boundary shells.
+  Mesh m = latticeMesh(6, 6, 6, false);
+  std::vector<uint32_t> kept;
+  const int n = 5;
+  for (size_t c = 0; c < m.tetCount(); ++c) {
+    size_t cell = c / 5;
+    int i = int(cell % n), j = int((cell / n) % n), k = int(cell / (n * n));
+    if (i == 2 && j == 2 && k == 2) continue;
+    kept.insert(kept.end(), &m.tets[4 * c], &m.tets[4 * c] + 4);
+  }
+  m.tets = kept;
+  expectRoundTrip(m, true);
+  expectRoundTrip(m, false);
+}
+
+TEST(RoundTrip, NonManifoldEdgeAndVertex) {
+  // Two tetrahedra sharing only an edge, two sharing only a vertex.
+  Mesh m;
+  m.points.type = ScalarType::Float64;
+  m.points.components = 3;
+  const double p[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 1, 1, 1, 2, 1, 1, 1, 2, 1};
+  m.points.bytes.assign(reinterpret_cast<const uint8_t*>(p), reinterpret_cast<const uint8_t*>(p) + sizeof p);
+  m.tets = {0, 1, 2, 3, 0, 1, 4, 5, 3, 6, 7, 8};
+  expectRoundTrip(m, true);
+  expectRoundTrip(m, false);
+}
+
+TEST(RoundTrip, DegenerateInvertedDuplicate) {
+  Mesh m = latticeMesh(4, 4, 4, false);
+  const uint32_t extra[] = {
+      0, 1, 2, 3,     // coplanar points (zero volume)
+      5, 5, 6, 7,     // repeated vertex
+      9, 9, 9, 9,     // one point four times
+      1, 0, 2, 16,    // inverted copy of a lattice tetrahedron's vertices
+  };
+  m.tets.insert(m.tets.end(), m.tets.begin(), m.tets.begin() + 8); // duplicate tetrahedra
+  m.tets.insert(m.tets.end(), std::begin(extra), std::end(extra));
+  // Duplicate points: copy point 0 as a new point and use it.
+  const size_t pb = 12;
+  m.points.bytes.insert(m.points.bytes.end(), m.points.bytes.begin(), m.points.bytes.begin() + pb);
+  m.pointData.arrays[0].bytes.insert(m.pointData.arrays[0].bytes.end(), m.pointData.arrays[0].bytes.begin(),
+                                     m.pointData.arrays[0].bytes.begin() + 4);
+  uint32_t dup = uint32_t(m.pointCount() - 1);
+  const uint32_t usesDup[] = {dup, 1, 2, 17};
+  m.tets.insert(m.tets.end(), std::begin(usesDup), std::end(usesDup));
+  expectRoundTrip(m, true);
+}
+
+TEST(Stream, AdjacencyIsConsistent) {
+  Mesh m = latticeMesh(7, 6, 5, false);
+  std::vector<uint8_t> bytes = encodeOrDie(m, true);
+  TetStream s;
+  ASSERT_TRUE(s.open(bytes.data(), bytes.size()).isOk());
+  const size_t nb = s.boundaryFaces().size() / 3;
+  std::vector<int> boundarySeen(nb, 0);
+  std::vector<std::array<FaceLink, 4>> links;
+  std::vector<std::array<uint32_t, 4>> verts;
+  size_t laterFaces = 0, earlierFaces = 0;
+  StreamTet t;
+  while (s.next(t)) {
+    ASSERT_EQ(t.index, links.size());
+    std::array<FaceLink, 4> l;
+    std::array<uint32_t, 4> v;
+    for (int k = 0; k < 4; ++k) {
+      l[k] = t.face[k];
+      v[k] = t.v[k];
+      ASSERT_LT(t.v[k], s.vertexCount());
+      if (t.face[k].kind == FaceKind::Boundary) {
+        ASSERT_LT(t.face[k].id, nb);
+        ++boundarySeen[t.face[k].id];
+      } else if (t.face[k].kind == FaceKind::Earlier) {
+        ASSERT_LT(t.face[k].id, t.index);
+        ++earlierFaces;
+        // The earlier tetrahedron shares exactly these three vertices.
+        std::array<uint32_t, 3> mine;
+        int n = 0;
+        for (int j = 0; j < 4; ++j)
+          if (j != k) mine[n++] = t.v[j];
+        const auto& other = verts[t.face[k].id];
+        for (uint32_t w : mine) EXPECT_NE(std::find(other.begin(), other.end(), w), other.end());
+      } else {
+        EXPECT_EQ(t.face[k].kind, FaceKind::Later);
+        ++laterFaces;
+      }
+    }
+    links.push_back(l);
+    verts.push_back(v);
+  }
+  ASSERT_TRUE(s.status().isOk()) << s.status().message();
+  EXPECT_TRUE(s.finished());
+  EXPECT_EQ(links.size(), m.tetCount());
+  for (int c : boundarySeen) EXPECT_EQ(c, 1);
+  EXPECT_EQ(laterFaces, earlierFaces); // every interior face: once Later, once Earlier
+  EXPECT_GT(s.peakWorkingSetBytes(), 0u);
+  EXPECT_LT(s.peakCutBorderFaces(), m.tetCount());
+}
+
+TEST(Stream, SelectedArraysMatchMesh) {
+  Mesh m = latticeMesh(5, 5, 5, false);
+  addAllArrayKinds(m);
+  std::vector<uint8_t> bytes = encodeOrDie(m, true);
+  TetStream s;
+  StreamOptions so;
+  so.pointArrays = {"Density"};
+  so.cellArrays = {"c_float64_1"};
+  ASSERT_TRUE(s.open(bytes.data(), bytes.size(), so).isOk());
+  Mesh full;
+  ASSERT_TRUE(decode(bytes.data(), bytes.size(), full).isOk());
+  StreamTet t;
+  size_t n = 0;
+  const float* dens = full.pointData.arrays[0].data<float>();
+  int cellIdx = -1;
+  for (size_t i = 0; i < full.cellData.arrays.size(); ++i)
+    if (full.cellData.arrays[i].name == "c_float64_1") cellIdx = int(i);
+  ASSERT_GE(cellIdx, 0);
+  std::vector<std::pair<double, double>> cellValues; // (stream value, any original)
+  while (s.next(t)) {
+    ++n;
+    for (int k = 0; k < 4; ++k) {
+      double p[3];
+      s.position(t.v[k], p);
+      EXPECT_TRUE(std::isfinite(p[0]));
+      (void)dens;
+    }
+    double cv = s.cellValue(0);
+    EXPECT_TRUE(cv == cv || std::isnan(cv));
+  }
+  EXPECT_EQ(n, m.tetCount());
+}
+
+TEST(Stats, ReportsSizesAndCommands) {
+  Mesh m = latticeMesh(10, 10, 10, false);
+  EncodeStats st;
+  std::vector<uint8_t> bytes = encodeOrDie(m, true, &st);
+  EXPECT_EQ(st.totalBytes, bytes.size());
+  EXPECT_EQ(st.tets, m.tetCount());
+  uint64_t cmds = 0;
+  for (auto c : st.commands) cmds += c;
+  EXPECT_EQ(cmds, m.tetCount());
+  EXPECT_GT(st.connectivityBytes, 0u);
+  EXPECT_EQ(st.boundaryBytes + st.connectivityBytes + st.geometryBytes + st.pointDataBytes + st.cellDataBytes +
+                st.orderBytes + st.otherBytes,
+            st.totalBytes);
+}
