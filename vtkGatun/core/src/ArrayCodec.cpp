@@ -11,18 +11,24 @@ namespace {
 /// Range-codes residuals of `n` tuples given a prediction callback; returns the payload.
 template <typename T, typename PredFn>
 std::vector<uint8_t> codeResiduals(const uint8_t* values, size_t n, uint32_t comps, uint8_t predictorId, PredFn&& pred) {
-  std::vector<uint8_t> out;
-  out.push_back(predictorId);
+  // Payload: predictor id, u32 size of the range-coded part, range-coded part, raw low bits.
+  std::vector<uint8_t> out(5, 0);
+  out[0] = predictorId;
   RangeEncoder rc(out);
+  BitWriter raw;
   auto model = std::make_unique<ResidualModel>();
   for (size_t i = 0; i < n; ++i)
     for (uint32_t c = 0; c < comps; ++c) {
       T actual;
       std::memcpy(&actual, values + (i * comps + c) * sizeof(T), sizeof(T));
       T predicted = KeyTraits<T>::fromDouble(pred(i, c));
-      model->encode(rc, c, zigzag(KeyTraits<T>::residual(actual, predicted)));
+      model->encode(rc, raw, c, zigzag(KeyTraits<T>::residual(actual, predicted)));
     }
   rc.finish();
+  const uint32_t coded = uint32_t(out.size() - 5);
+  for (int i = 0; i < 4; ++i) out[1 + i] = uint8_t(coded >> (8 * i));
+  const auto& bits = raw.finish();
+  out.insert(out.end(), bits.begin(), bits.end());
   return out;
 }
 
@@ -83,8 +89,20 @@ Section encodeCellArrayT(const DataArray& a, const std::vector<uint32_t>& order,
   best.offer(Method::RangeCoded, codeResiduals<T>(dv, n, comps, 0, [&](size_t t, uint32_t c) {
                return t ? toDouble<T>(dv + ((t - 1) * comps + c) * sizeof(T)) : 0.0;
              }));
-  if (choice.tryGeneric && n) offerGeneric(best, choice.keepOrder ? a.bytes : dec, sizeof(T));
+  // Stream order even when the original order is kept: the stream then serves cell values
+  // without the cell order, which only a full decode reconstructs.
+  if (choice.tryGeneric && n) offerGeneric(best, dec, sizeof(T));
   return best.s;
+}
+
+/// Splits a predictive payload into its range-coded and raw parts.
+Status openPredictive(const SectionView& s, RangeDecoder& rc, BitReader& raw) {
+  if (s.size < 5) return {StatusCode::Corrupt, "array section too short"};
+  uint32_t coded = uint32_t(s.data[1]) | uint32_t(s.data[2]) << 8 | uint32_t(s.data[3]) << 16 | uint32_t(s.data[4]) << 24;
+  if (coded > s.size - 5) return {StatusCode::Corrupt, "array section part sizes exceed the section"};
+  rc.reset(s.data + 5, coded);
+  raw = BitReader(s.data + 5 + coded, s.size - 5 - coded);
+  return Status::ok();
 }
 
 Status initGeneric(const SectionView& s, size_t expected, size_t width, std::vector<uint8_t>& buf) {
@@ -118,9 +136,8 @@ Status PointArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t c
     Predictive = true;
     OriginalOrder = false;
     Pred = Predictor(s.data[0]);
-    Rc.reset(s.data + 1, s.size - 1);
     Model = std::make_unique<ResidualModel>();
-    return Status::ok();
+    return openPredictive(s, Rc, Raw);
   }
   Predictive = false;
   OriginalOrder = originalOrder;
@@ -134,7 +151,7 @@ void PointArrayDecoder::decodeVertexT(uint32_t d, const Stencil& st, const std::
   const uint8_t* bv = Buf.data();
   for (uint32_t c = 0; c < Comps; ++c) {
     double p = predict(st, Pred, [&](int i) { return toDouble<T>(bv + (size_t(st.v[i]) * Comps + c) * sizeof(T)); }, pos);
-    T v = KeyTraits<T>::apply(KeyTraits<T>::fromDouble(p), unzigzag(Model->decode(Rc, c)));
+    T v = KeyTraits<T>::apply(KeyTraits<T>::fromDouble(p), unzigzag(Model->decode(Rc, Raw, c)));
     std::memcpy(Buf.data() + (base + c) * sizeof(T), &v, sizeof(T));
   }
 }
@@ -144,15 +161,10 @@ void PointArrayDecoder::decodeVertex(uint32_t d, const Stencil& st, const std::f
   dispatchScalar(Type, [&](auto v) { decodeVertexT<decltype(v)>(d, st, pos); });
 }
 
-double PointArrayDecoder::value(uint64_t idx, uint32_t c) const {
-  const uint8_t* p = Buf.data() + (size_t(idx) * Comps + c) * Width;
-  return dispatchScalar(Type, [&](auto v) { return toDouble<decltype(v)>(p); });
-}
 
 // ---- cell arrays --------------------------------------------------------------------------
 
-Status CellArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t comps, uint64_t cells, bool originalOrder,
-                              bool retainAll) {
+Status CellArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t comps, uint64_t cells, bool retainAll) {
   Type = type;
   Comps = comps;
   Width = scalarSize(type);
@@ -161,13 +173,11 @@ Status CellArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t co
   if (s.method == Method::RangeCoded) {
     if (s.size < 1 || s.data[0] != 0) return {StatusCode::Corrupt, "unknown predictor in cell array section"};
     Predictive = true;
-    OriginalOrder = false;
-    Rc.reset(s.data + 1, s.size - 1);
     Model = std::make_unique<ResidualModel>();
-    return Status::ok();
+    return openPredictive(s, Rc, Raw);
   }
   Predictive = false;
-  OriginalOrder = originalOrder;
+  RetainAll = true;
   return initGeneric(s, size_t(cells) * comps * Width, Width, Buf);
 }
 
@@ -179,7 +189,7 @@ template <typename T> void CellArrayDecoder::decodeTetT(uint64_t t) {
   Buf.resize((base + Comps) * sizeof(T));
   for (uint32_t c = 0; c < Comps; ++c) {
     double p = slot ? toDouble<T>(Buf.data() + (base - Comps + c) * sizeof(T)) : 0.0;
-    T v = KeyTraits<T>::apply(KeyTraits<T>::fromDouble(p), unzigzag(Model->decode(Rc, c)));
+    T v = KeyTraits<T>::apply(KeyTraits<T>::fromDouble(p), unzigzag(Model->decode(Rc, Raw, c)));
     std::memcpy(Buf.data() + (base + c) * sizeof(T), &v, sizeof(T));
   }
 }
@@ -189,8 +199,8 @@ void CellArrayDecoder::decodeTet(uint64_t t) {
   dispatchScalar(Type, [&](auto v) { decodeTetT<decltype(v)>(t); });
 }
 
-double CellArrayDecoder::value(uint64_t t, uint64_t orig, uint32_t c) const {
-  size_t idx = !Predictive ? size_t(OriginalOrder ? orig : t) : (RetainAll ? size_t(t) : (t ? 1 : 0));
+double CellArrayDecoder::value(uint64_t t, uint32_t c) const {
+  size_t idx = RetainAll ? size_t(t) : (t ? 1 : 0);
   const uint8_t* p = Buf.data() + (idx * Comps + c) * Width;
   return dispatchScalar(Type, [&](auto v) { return toDouble<decltype(v)>(p); });
 }

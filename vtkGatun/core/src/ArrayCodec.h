@@ -5,6 +5,7 @@
 #pragma once
 #include "Container.h"
 #include "ResidualCoder.h"
+#include "ScalarKeys.h"
 #include "Stencil.h"
 #include "gatun/Mesh.h"
 #include "gatun/Status.h"
@@ -46,11 +47,17 @@ public:
   void decodeVertex(uint32_t d, const Stencil& st, const std::function<const double*(int)>& pos);
   /// Storage index: decode id for predictive arrays, original id for generic arrays when the
   /// file keeps the original order (see inOriginalOrder()).
-  double value(uint64_t storageIndex, uint32_t c) const;
+  double value(uint64_t storageIndex, uint32_t c) const {
+    const uint8_t* p = Buf.data() + (size_t(storageIndex) * Comps + c) * Width;
+    // float32 and float64 first: they are what coordinates and fields nearly always are.
+    if (Type == ScalarType::Float32) return toDouble<float>(p);
+    if (Type == ScalarType::Float64) return toDouble<double>(p);
+    return dispatchScalar(Type, [&](auto v) { return toDouble<decltype(v)>(p); });
+  }
   bool inOriginalOrder() const { return OriginalOrder; }
   bool predictive() const { return Predictive; }
   Predictor predictor() const { return Pred; }
-  bool overrun() const { return Rc.overrun(); }
+  bool overrun() const { return Rc.overrun() || Raw.overrun(); }
   std::vector<uint8_t>& bytes() { return Buf; }
   uint32_t components() const { return Comps; }
   ScalarType type() const { return Type; }
@@ -63,21 +70,21 @@ private:
   bool Predictive = false, OriginalOrder = false;
   Predictor Pred = Predictor::Extrapolate;
   RangeDecoder Rc;
+  BitReader Raw;
   std::unique_ptr<ResidualModel> Model;
   std::vector<uint8_t> Buf;
 };
 
-/// Streaming decoder of one cell array (predictive: each tuple from the previous tetrahedron's).
+/// Streaming decoder of one cell array, always in stream order (predictive: each tuple from the
+/// previous tetrahedron's; generic: decompressed at init).
 class CellArrayDecoder {
 public:
-  Status init(const SectionView& s, ScalarType type, uint32_t components, uint64_t cells, bool originalOrder,
-              bool retainAll);
+  Status init(const SectionView& s, ScalarType type, uint32_t components, uint64_t cells, bool retainAll);
   void decodeTet(uint64_t streamIndex);
-  /// Value of the tetrahedron last decoded (stream index t; original id when needed).
-  double value(uint64_t streamIndex, uint64_t originalIndex, uint32_t c) const;
-  bool inOriginalOrder() const { return OriginalOrder; }
+  /// Value of tetrahedron t: any t when retained, else the last one decoded.
+  double value(uint64_t streamIndex, uint32_t c) const;
   bool predictive() const { return Predictive; }
-  bool overrun() const { return Rc.overrun(); }
+  bool overrun() const { return Rc.overrun() || Raw.overrun(); }
   std::vector<uint8_t>& bytes() { return Buf; }
 
 private:
@@ -85,8 +92,9 @@ private:
   ScalarType Type = ScalarType::Float32;
   uint32_t Comps = 1;
   size_t Width = 4;
-  bool Predictive = false, OriginalOrder = false, RetainAll = true;
+  bool Predictive = false, RetainAll = true;
   RangeDecoder Rc;
+  BitReader Raw;
   std::unique_ptr<ResidualModel> Model;
   std::vector<uint8_t> Buf;
 };

@@ -82,7 +82,9 @@ Status assemble(TetStream::Impl& s, Mesh& mesh) {
   for (size_t i = 0; i < s.CellArrays.size(); ++i) {
     const auto& d = M.cellArrays[s.CellArrayIds[i]];
     DataArray a = makeArray(d);
-    a.bytes = takeValues(s.CellArrays[i], keep, s.TetOrig, d.components * scalarSize(d.type));
+    // Cell arrays are always in stream order.
+    a.bytes = keep ? scatter(s.CellArrays[i].bytes(), s.TetOrig, d.components * scalarSize(d.type))
+                   : std::move(s.CellArrays[i].bytes());
     mesh.cellData.arrays.push_back(std::move(a));
   }
   remapActive(M.pointActive, s.PointArrayIds, mesh.pointData.active);

@@ -28,6 +28,8 @@ struct TraceTet {
   uint32_t original;     // original cell id
   uint32_t canonical[4]; // decode ids in traversal order (current face sorted, then apex)
   bool raw;
+  uint32_t across = kNoTet; // stream index of the tetrahedron across the current face, if any
+  uint8_t perm = 24;        // original vertex order symbol (order kept), 24 when none
 };
 
 class EncoderImpl {
@@ -243,7 +245,7 @@ Status EncoderImpl::codeTets(std::vector<uint8_t>& out) {
         v = newVertex(o, s);
       }
       Tcb.attach(f, v, tetIndex, outc);
-      Trace.push_back({hit->tet, {F.v[0], F.v[1], F.v[2], v}, false});
+      Trace.push_back({hit->tet, {F.v[0], F.v[1], F.v[2], v}, false, F.boundary ? kNoTet : F.creator});
       visited[hit->tet] = 1;
     } else {
       while (visited[seedScan] || Raw[seedScan]) ++seedScan;
@@ -298,7 +300,7 @@ void EncoderImpl::codeTuples(std::vector<uint8_t>& out) {
   RangeEncoder rc(out);
   TetPermutationCoder perms;
   BitModel parity[3];
-  for (const TraceTet& t : Trace) {
+  for (TraceTet& t : Trace) {
     if (t.raw) continue;
     const uint32_t* orig = &M.tets[4 * size_t(t.original)];
     uint32_t o[4];
@@ -308,7 +310,8 @@ void EncoderImpl::codeTuples(std::vector<uint8_t>& out) {
       sortByOriginal(t.canonical, OrigOf, sorted);
       uint8_t p[4];
       for (int k = 0; k < 4; ++k) p[k] = uint8_t(std::find(sorted, sorted + 4, o[k]) - sorted);
-      perms.encode(rc, permutationIndex(p));
+      t.perm = uint8_t(permutationIndex(p));
+      perms.encode(rc, t.perm);
     } else {
       int sign = volumeSign(Positions, t.canonical);
       rc.encode(parity[sign + 1], permutationParity(t.canonical, o) ^ (sign < 0));
@@ -325,13 +328,16 @@ void EncoderImpl::codePointOrder(std::vector<uint8_t>& out) {
   rc.finish();
 }
 
+// Original cell ids as differences from the tetrahedron across the current face (a spatial
+// neighbour: in a tetrahedralised grid the difference is one of a few per tetrahedron type), in
+// the context of the tetrahedron's vertex-order symbol, which tells those types apart.
 void EncoderImpl::codeCellOrder(std::vector<uint8_t>& out) {
   RangeEncoder rc(out);
-  DeltaCoder coder;
-  int64_t prev = 0;
-  for (const TraceTet& t : Trace) {
-    coder.encode(rc, int64_t(t.original) - prev);
-    prev = t.original;
+  std::vector<DeltaCoder> coders(25);
+  for (size_t i = 0; i < Trace.size(); ++i) {
+    const TraceTet& t = Trace[i];
+    int64_t ref = t.across != kNoTet ? Trace[t.across].original : i ? Trace[i - 1].original : 0;
+    coders[t.perm].encode(rc, int64_t(t.original) - ref);
   }
   rc.finish();
 }
@@ -350,6 +356,8 @@ Status EncoderImpl::run(std::vector<uint8_t>& out) {
   if (Adj.hasFacesOverTwo()) Flags |= kMetaTetFlags;
   DecodeId.assign(M.pointCount(), kNoVertex);
   OrigOf.reserve(M.pointCount());
+  Scb.reserveVertices(M.pointCount());
+  Tcb.reserveVertices(M.pointCount());
   Stencils.reserve(M.pointCount());
   if (!progress(0.1)) return {StatusCode::InvalidArgument, "cancelled"};
 

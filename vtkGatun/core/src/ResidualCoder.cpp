@@ -4,7 +4,7 @@
 
 namespace gatun {
 
-void UIntModel::encode(RangeEncoder& rc, uint64_t v) {
+void UIntModel::encode(RangeEncoder& rc, uint64_t v, BitWriter* raw) {
   int n = bitLength(v);
   Length.encode(rc, uint32_t(n));
   if (n <= 1) return;
@@ -16,15 +16,19 @@ void UIntModel::encode(RangeEncoder& rc, uint64_t v) {
     rc.encode(High[n][node - 1], b);
     node = (node << 1) | b;
   }
-  int raw = rest - k;
-  while (raw > 0) {
-    int chunk = std::min(raw, 24);
-    raw -= chunk;
-    rc.encodeDirect(uint32_t(v >> raw) & ((1u << chunk) - 1), chunk);
+  int low = rest - k;
+  if (raw && low) {
+    raw->putLong(v, low);
+    return;
+  }
+  while (low > 0) {
+    int chunk = std::min(low, 24);
+    low -= chunk;
+    rc.encodeDirect(uint32_t(v >> low) & ((1u << chunk) - 1), chunk);
   }
 }
 
-uint64_t UIntModel::decode(RangeDecoder& rc) {
+uint64_t UIntModel::decode(RangeDecoder& rc, BitReader* raw) {
   int n = int(Length.decode(rc));
   if (n > 64) n = 64; // unreachable with 7-bit symbols <= 127 only if corrupt; clamp keeps it defined
   if (n <= 1) return uint64_t(n);
@@ -37,10 +41,11 @@ uint64_t UIntModel::decode(RangeDecoder& rc) {
     node = (node << 1) | b;
     v = (v << 1) | b;
   }
-  int raw = rest - k;
-  while (raw > 0) {
-    int chunk = std::min(raw, 24);
-    raw -= chunk;
+  int low = rest - k;
+  if (raw && low) return (v << low) | raw->getLong(low);
+  while (low > 0) {
+    int chunk = std::min(low, 24);
+    low -= chunk;
     v = (v << chunk) | rc.decodeDirect(chunk);
   }
   return v;
@@ -54,15 +59,15 @@ int ResidualModel::bucket(int len) {
   return table[len];
 }
 
-void ResidualModel::encode(RangeEncoder& rc, uint32_t component, uint64_t zz) {
+void ResidualModel::encode(RangeEncoder& rc, BitWriter& raw, uint32_t component, uint64_t zz) {
   int c = int(std::min<uint32_t>(component, kComponents - 1));
-  Models[c][bucket(PrevLen[c])].encode(rc, zz);
+  Models[c][bucket(PrevLen[c])].encode(rc, zz, &raw);
   PrevLen[c] = bitLength(zz);
 }
 
-uint64_t ResidualModel::decode(RangeDecoder& rc, uint32_t component) {
+uint64_t ResidualModel::decode(RangeDecoder& rc, BitReader& raw, uint32_t component) {
   int c = int(std::min<uint32_t>(component, kComponents - 1));
-  uint64_t zz = Models[c][bucket(PrevLen[c])].decode(rc);
+  uint64_t zz = Models[c][bucket(PrevLen[c])].decode(rc, &raw);
   PrevLen[c] = bitLength(zz);
   return zz;
 }

@@ -4,6 +4,7 @@
 // Elias-gamma shape with learned statistics; it suits prediction residuals of float bit patterns,
 // whose magnitudes vary over many octaves.
 #pragma once
+#include "BitStream.h"
 #include "RangeCoder.h"
 
 #include <cstdint>
@@ -16,8 +17,9 @@ inline int64_t unzigzag(uint64_t v) { return int64_t(v >> 1) ^ -int64_t(v & 1); 
 
 class UIntModel {
 public:
-  void encode(RangeEncoder& rc, uint64_t v);
-  uint64_t decode(RangeDecoder& rc);
+  /// Bits past the adaptive ones go to `raw` when given, else through the range coder.
+  void encode(RangeEncoder& rc, uint64_t v, BitWriter* raw = nullptr);
+  uint64_t decode(RangeDecoder& rc, BitReader* raw = nullptr);
 
 private:
   BitTree<7> Length;       // 0..64
@@ -29,8 +31,8 @@ private:
 class ResidualModel {
 public:
   static constexpr int kComponents = 4, kBuckets = 8;
-  void encode(RangeEncoder& rc, uint32_t component, uint64_t zz);
-  uint64_t decode(RangeDecoder& rc, uint32_t component);
+  void encode(RangeEncoder& rc, BitWriter& raw, uint32_t component, uint64_t zz);
+  uint64_t decode(RangeDecoder& rc, BitReader& raw, uint32_t component);
 
 private:
   static int bucket(int len);

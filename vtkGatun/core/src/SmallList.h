@@ -11,7 +11,8 @@ namespace gatun {
 /// the sequence of operations, which the encoder and decoder perform identically.
 class VertexLists {
 public:
-  void resize(size_t vertices) { Lists.resize(vertices); }
+  void reserve(size_t vertices) { Lists.reserve(vertices); }
+  void addVertex() { Lists.emplace_back(); }
   size_t size() const { return Lists.size(); }
   void add(uint32_t v, uint32_t item) { Lists[v].push_back(item); }
   void remove(uint32_t v, uint32_t item) {
@@ -20,7 +21,9 @@ public:
       if (l[i] == item) {
         l[i] = l.back();
         l.pop_back();
-        if (l.empty()) l.shrink_to_fit(); // a vertex whose star is done holds no memory
+        // A vertex whose star is done gives back a large list; small ones keep their few bytes
+        // (freeing them on every emptying costs more time than they are worth).
+        if (l.empty() && l.capacity() > 16) l.shrink_to_fit();
         return;
       }
   }

@@ -65,7 +65,7 @@ void SurfaceCutBorder::candidates(uint32_t edge, std::vector<Candidate>& out) {
       else ++it->score;
     }
   }
-  std::stable_sort(out.begin(), out.end(), [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+  sortByScore(out);
 }
 
 void SurfaceCutBorder::attach(uint32_t edge, uint32_t apex) {

@@ -20,7 +20,8 @@ struct OpenEdge {
 
 class SurfaceCutBorder {
 public:
-  void addVertex() { Lists.resize(Lists.size() + 1); }
+  void reserveVertices(size_t n) { Lists.reserve(n); }
+  void addVertex() { Lists.addVertex(); }
   bool popOpenEdge(uint32_t& edge);
   const OpenEdge& edge(uint32_t id) const { return Edges[id]; }
 

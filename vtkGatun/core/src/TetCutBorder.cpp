@@ -111,7 +111,7 @@ void TetCutBorder::faceCandidates(uint32_t face, std::vector<Candidate>& out) {
       else ++it->score;
     }
   }
-  std::stable_sort(out.begin(), out.end(), [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+  sortByScore(out);
 }
 
 void TetCutBorder::vertexCandidates(uint32_t face, const std::vector<Candidate>& faceCands,

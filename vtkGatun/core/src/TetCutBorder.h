@@ -28,6 +28,19 @@ struct Candidate {
   uint32_t score; // how many edges of the current face it is adjacent to (1..3+)
 };
 
+/// Stable insertion sort by descending score: lists are short (a handful of candidates).
+inline void sortByScore(std::vector<Candidate>& c) {
+  for (size_t i = 1; i < c.size(); ++i) {
+    Candidate x = c[i];
+    size_t j = i;
+    while (j > 0 && c[j - 1].score < x.score) {
+      c[j] = c[j - 1];
+      --j;
+    }
+    c[j] = x;
+  }
+}
+
 /// Result of closing or opening the faces of a newly attached tetrahedron.
 struct FaceOutcome {
   bool wasOpen;     // matched an open face (closed it now)
@@ -37,8 +50,8 @@ struct FaceOutcome {
 
 class TetCutBorder {
 public:
-  void reserveVertices(size_t n) { Lists.resize(n); }
-  void addVertex() { Lists.resize(Lists.size() + 1); }
+  void reserveVertices(size_t n) { Lists.reserve(n); }
+  void addVertex() { Lists.addVertex(); }
 
   /// Boundary faces open the surface (processed in the order given).
   void addBoundaryFace(const uint32_t v[3], uint32_t boundaryIndex);

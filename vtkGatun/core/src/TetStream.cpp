@@ -121,7 +121,7 @@ Status TetStream::Impl::locateSections(const std::vector<SectionView>& sections,
     int id = cfg.cellArrays[i];
     if (!carr[id]) return {StatusCode::Corrupt, "cell array section '" + M.cellArrays[id].name + "' is missing"};
     const auto& d = M.cellArrays[id];
-    s = CellArrays[i].init(*carr[id], d.type, d.components, M.tets, M.keepOrder(), cfg.retainCellValues);
+    s = CellArrays[i].init(*carr[id], d.type, d.components, M.tets, cfg.retainCellValues);
     if (!s) return {s.code(), "cell array '" + d.name + "': " + s.message()};
   }
   return Status::ok();
@@ -170,6 +170,11 @@ Status TetStream::Impl::open(const uint8_t* data, size_t size, const StreamConfi
     TetTuples.reserve(size_t(std::min<uint64_t>(M.tets, 1u << 24)) * 4);
     TetOrig.reserve(size_t(std::min<uint64_t>(M.tets, 1u << 24)));
   }
+  // Per-vertex state grows one vertex at a time; reserve what the sections can really hold
+  // (every vertex of the surface or the peeling costs a coded decision) so it grows in place.
+  const uint64_t plausible = std::min<uint64_t>(M.points, maxDecisions(size) / 8);
+  Scb.reserveVertices(size_t(plausible));
+  Tcb.reserveVertices(size_t(plausible));
   if (!decodeSurface()) return St;
   for (size_t i = 0; i < Boundary.size() / 3; ++i) Tcb.addBoundaryFace(&Boundary[3 * i], uint32_t(i));
   return St;
@@ -284,11 +289,12 @@ inline FaceLink linkOf(const FaceOutcome& o) {
 }
 } // namespace
 
-bool TetStream::Impl::finishTet(StreamTet& tet, const uint32_t c[4], const FaceLink links[4]) {
+bool TetStream::Impl::finishTet(StreamTet& tet, const uint32_t c[4], const FaceLink links[4], uint32_t across) {
   uint32_t out[4] = {c[0], c[1], c[2], c[3]};
+  uint32_t perm = 24;
   if (Emitted < PeelTotal) {
     if (M.keepOrder()) {
-      uint32_t perm = Perms.decode(TupleRc);
+      perm = Perms.decode(TupleRc);
       if (perm >= 24) {
         fail(StatusCode::Corrupt, "invalid tetrahedron vertex order");
         return false;
@@ -311,20 +317,19 @@ bool TetStream::Impl::finishTet(StreamTet& tet, const uint32_t c[4], const FaceL
     int j = int(std::find(c, c + 4, out[k]) - c);
     tet.face[k] = links[j];
   }
-  if (M.keepOrder()) {
-    int64_t o = int64_t(LastOriginalCell) + CellOrder.decode(CellOrderRc);
-    if (o < 0 || uint64_t(o) >= M.tets) {
-      fail(StatusCode::Corrupt, "original cell id out of range");
-      return false;
-    }
-    LastOriginalCell = uint64_t(o);
-  } else {
-    LastOriginalCell = Emitted;
-  }
   for (auto& a : CellArrays) a.decodeTet(Emitted);
   if (RetainTets) {
     TetTuples.insert(TetTuples.end(), out, out + 4);
-    TetOrig.push_back(uint32_t(LastOriginalCell));
+    // The original cell order is needed only to assemble a whole mesh: the stream skips it.
+    if (M.keepOrder()) {
+      int64_t ref = across != kNoTet ? int64_t(TetOrig[across]) : Emitted ? int64_t(TetOrig.back()) : 0;
+      int64_t o = ref + CellOrders[perm].decode(CellOrderRc);
+      if (o < 0 || uint64_t(o) >= M.tets) {
+        fail(StatusCode::Corrupt, "original cell id out of range");
+        return false;
+      }
+      TetOrig.push_back(uint32_t(o));
+    }
   }
   tet.index = Emitted++;
   if ((Emitted & 1023) == 0) {
@@ -375,7 +380,7 @@ bool TetStream::Impl::peelStep(StreamTet& tet, bool& emitted) {
   const FaceLink links[4] = {linkOf(outc[0]), linkOf(outc[1]), linkOf(outc[2]),
                              {F.boundary ? FaceKind::Boundary : FaceKind::Earlier, F.creator}};
   emitted = true;
-  return finishTet(tet, c, links);
+  return finishTet(tet, c, links, F.boundary ? kNoTet : F.creator);
 }
 
 bool TetStream::Impl::seedStep(StreamTet& tet) {
@@ -395,7 +400,7 @@ bool TetStream::Impl::seedStep(StreamTet& tet) {
   FaceOutcome outc[4];
   Tcb.attachSeed(s, uint32_t(Emitted), outc);
   const FaceLink links[4] = {linkOf(outc[0]), linkOf(outc[1]), linkOf(outc[2]), linkOf(outc[3])};
-  return finishTet(tet, s, links);
+  return finishTet(tet, s, links, kNoTet);
 }
 
 bool TetStream::Impl::tailAndRaw(StreamTet& tet) {
@@ -414,7 +419,7 @@ bool TetStream::Impl::tailAndRaw(StreamTet& tet) {
   }
   ++RawDone;
   const FaceLink none[4] = {};
-  return finishTet(tet, c, none);
+  return finishTet(tet, c, none, kNoTet);
 }
 
 bool TetStream::Impl::next(StreamTet& tet) {
@@ -464,7 +469,7 @@ double TetStream::pointValue(size_t which, uint32_t v, uint32_t c) const {
   return a.value(P->storageIndex(a, v), c);
 }
 double TetStream::cellValue(size_t which, uint32_t c) const {
-  return P->CellArrays[which].value(P->Emitted ? P->Emitted - 1 : 0, P->LastOriginalCell, c);
+  return P->CellArrays[which].value(P->Emitted ? P->Emitted - 1 : 0, c);
 }
 uint64_t TetStream::workingSetBytes() const { return P->workingSetBytes(); }
 uint64_t TetStream::peakWorkingSetBytes() const { return std::max(P->PeakBytes, P->workingSetBytes()); }

@@ -49,7 +49,6 @@ public:
   const uint8_t* FieldData = nullptr;
   size_t FieldDataSize = 0;
   uint64_t Emitted = 0, PeakBytes = 0, PeakFaces = 0;
-  uint64_t LastOriginalCell = 0;
 
   uint32_t vertexCount() const { return VertexCount; }
   void position(uint32_t v, double out[3]) const;
@@ -66,7 +65,9 @@ private:
   bool peelStep(StreamTet& tet, bool& emitted);
   bool seedStep(StreamTet& tet);
   bool tailAndRaw(StreamTet& tet);
-  bool finishTet(StreamTet& tet, const uint32_t canonical[4], const FaceLink links[4]);
+  /// Common tail of every emitted tetrahedron; `across` is the stream index of the one across
+  /// the current face (kNoTet for boundary faces, seeds and raw tetrahedra).
+  bool finishTet(StreamTet& tet, const uint32_t canonical[4], const FaceLink links[4], uint32_t across);
   bool checkCoders();
   Stencil previousStencil() const;
 
@@ -74,7 +75,8 @@ private:
   ApexCoder SurfCoder, TetCoder;
   TetPermutationCoder Perms;
   BitModel Parity[3];
-  DeltaCoder PointOrder, CellOrder;
+  DeltaCoder PointOrder;
+  DeltaCoder CellOrders[25]; // per vertex-order symbol (24: none)
   SurfaceCutBorder Scb;
   TetCutBorder Tcb;
   std::vector<Candidate> Cands;
