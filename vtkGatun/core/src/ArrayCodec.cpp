@@ -45,12 +45,43 @@ struct Best {
   }
 };
 
-void offerGeneric(Best& best, const std::vector<uint8_t>& storageOrder, size_t width) {
+/// Replaces each value by its key difference to the same component of the previous tuple
+/// (a smooth field in a structured order turns into small numbers), or undoes that.
+template <typename T> void deltaTransform(std::vector<uint8_t>& v, uint32_t comps, bool inverse) {
+  using K = KeyTraits<T>;
+  using U = typename K::U;
+  const size_t n = v.size() / sizeof(T);
+  std::vector<U> keys(n);
+  for (size_t i = 0; i < n; ++i) {
+    T x;
+    std::memcpy(&x, &v[i * sizeof(T)], sizeof(T));
+    keys[i] = K::toKey(x);
+  }
+  if (!inverse)
+    for (size_t i = n; i-- > comps;) keys[i] = U(keys[i] - keys[i - comps]);
+  else
+    for (size_t i = comps; i < n; ++i) keys[i] = U(keys[i] + keys[i - comps]);
+  for (size_t i = 0; i < n; ++i) {
+    T x = K::fromKey(keys[i]);
+    std::memcpy(&v[i * sizeof(T)], &x, sizeof(T));
+  }
+}
+
+template <typename T>
+void offerGeneric(Best& best, const std::vector<uint8_t>& storageOrder, uint32_t comps) {
+  const size_t width = sizeof(T);
   std::vector<uint8_t> shuffled(storageOrder.size());
   shuffleBytes(storageOrder.data(), storageOrder.size() / width, width, shuffled.data());
-  for (Method m : {Method::Zstd, Method::Lzma}) {
+  std::vector<uint8_t> delta = storageOrder;
+  deltaTransform<T>(delta, comps, false);
+  std::vector<uint8_t> shuffledDelta(delta.size());
+  shuffleBytes(delta.data(), delta.size() / width, width, shuffledDelta.data());
+  const std::pair<Method, const std::vector<uint8_t>*> tries[] = {
+      {Method::Zstd, &shuffled}, {Method::Lzma, &shuffled}, {Method::ZstdDelta, &shuffledDelta}, {Method::LzmaDelta, &shuffledDelta}};
+  for (const auto& t : tries) {
     std::vector<uint8_t> out;
-    if (compressGeneric(m, shuffled, out)) best.offer(m, std::move(out));
+    Method base = (t.first == Method::ZstdDelta) ? Method::Zstd : (t.first == Method::LzmaDelta) ? Method::Lzma : t.first;
+    if (compressGeneric(base, *t.second, out)) best.offer(t.first, std::move(out));
   }
 }
 
@@ -74,7 +105,7 @@ Section encodePointArrayT(const DataArray& a, const PointTrace& tr, const ArrayE
     });
     best.offer(Method::RangeCoded, std::move(payload));
   }
-  if (choice.tryGeneric && n) offerGeneric(best, choice.keepOrder ? a.bytes : dec, sizeof(T));
+  if (choice.tryGeneric && n) offerGeneric<T>(best, choice.keepOrder ? a.bytes : dec, comps);
   return best.s;
 }
 
@@ -91,7 +122,7 @@ Section encodeCellArrayT(const DataArray& a, const std::vector<uint32_t>& order,
              }));
   // Stream order even when the original order is kept: the stream then serves cell values
   // without the cell order, which only a full decode reconstructs.
-  if (choice.tryGeneric && n) offerGeneric(best, dec, sizeof(T));
+  if (choice.tryGeneric && n) offerGeneric<T>(best, dec, comps);
   return best.s;
 }
 
@@ -105,12 +136,16 @@ Status openPredictive(const SectionView& s, RangeDecoder& rc, BitReader& raw) {
   return Status::ok();
 }
 
-Status initGeneric(const SectionView& s, size_t expected, size_t width, std::vector<uint8_t>& buf) {
+Status initGeneric(const SectionView& s, size_t expected, ScalarType type, uint32_t comps, std::vector<uint8_t>& buf) {
+  const size_t width = scalarSize(type);
+  const bool delta = s.method == Method::ZstdDelta || s.method == Method::LzmaDelta;
+  const Method base = s.method == Method::ZstdDelta ? Method::Zstd : s.method == Method::LzmaDelta ? Method::Lzma : s.method;
   std::vector<uint8_t> shuffled;
-  Status st = decompressGeneric(s.method, s.data, s.size, expected, shuffled);
+  Status st = decompressGeneric(base, s.data, s.size, expected, shuffled);
   if (!st) return st;
   buf.resize(expected);
   unshuffleBytes(shuffled.data(), expected / width, width, buf.data());
+  if (delta) dispatchScalar(type, [&](auto v) { deltaTransform<decltype(v)>(buf, comps, true); return 0; });
   return Status::ok();
 }
 
@@ -141,7 +176,7 @@ Status PointArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t c
   }
   Predictive = false;
   OriginalOrder = originalOrder;
-  return initGeneric(s, size_t(points) * comps * Width, Width, Buf);
+  return initGeneric(s, size_t(points) * comps * Width, type, comps, Buf);
 }
 
 template <typename T>
@@ -178,7 +213,7 @@ Status CellArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t co
   }
   Predictive = false;
   RetainAll = true;
-  return initGeneric(s, size_t(cells) * comps * Width, Width, Buf);
+  return initGeneric(s, size_t(cells) * comps * Width, type, comps, Buf);
 }
 
 template <typename T> void CellArrayDecoder::decodeTetT(uint64_t t) {

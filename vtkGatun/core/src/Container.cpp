@@ -14,6 +14,8 @@ const char* methodName(Method m) {
     case Method::Zstd: return "zstd";
     case Method::Lzma: return "lzma";
     case Method::Raw: return "raw";
+    case Method::ZstdDelta: return "zstd+delta";
+    case Method::LzmaDelta: return "lzma+delta";
   }
   return "?";
 }
@@ -85,7 +87,7 @@ Status parseContainer(const uint8_t* data, size_t size, bool verifyChecksums,
     uint64_t off = t.u64(), len = t.u64();
     uint32_t crc = t.u32();
     t.u32();
-    if (kind < 1 || kind > 10 || method > 3) return {StatusCode::Corrupt, "unknown section kind or method"};
+    if (kind < 1 || kind > 10 || method > kMaxMethod) return {StatusCode::Corrupt, "unknown section kind or method"};
     if (off < tableEnd || off > size || len > size - off) {
       std::ostringstream m;
       m << "section " << i << " lies outside the file (" << (off > size ? "offset" : "size")

@@ -26,8 +26,11 @@ enum class Method : uint8_t {
   RangeCoded = 0, // the codec's own adaptive range coding (connectivity, predictive arrays)
   Zstd = 1,       // byte-shuffled values, zstd frame
   Lzma = 2,       // byte-shuffled values, raw .xz stream
-  Raw = 3         // stored
+  Raw = 3,        // stored
+  ZstdDelta = 4,  // key differences to the previous tuple in storage order, byte-shuffled, zstd
+  LzmaDelta = 5   // the same with lzma
 };
+constexpr uint8_t kMaxMethod = 5;
 const char* methodName(Method m);
 
 struct Section {
