@@ -406,8 +406,11 @@ bool TetStream::Impl::seedStep(StreamTet& tet) {
 bool TetStream::Impl::tailAndRaw(StreamTet& tet) {
   if (!TailDone) {
     uint32_t id;
-    while (VertexCount < M.points)
+    while (VertexCount < M.points) {
       if (!newVertex(previousStencil(), id)) return false;
+      // Predictive coordinates cost decisions: a lying point count runs the coder dry here.
+      if ((VertexCount & 1023) == 0 && !checkCoders()) return false;
+    }
     TailDone = true;
   }
   if (RawDone >= M.rawTets) return false;

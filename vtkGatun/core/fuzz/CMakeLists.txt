@@ -1,0 +1,13 @@
+# libFuzzer target for the decoder (clang only): cmake -DGATUN_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "GATUN_FUZZ needs clang (libFuzzer); configure with CC=clang CXX=clang++")
+endif()
+add_executable(gatun_decode_fuzzer DecodeFuzzer.cpp)
+target_compile_options(gatun_decode_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(gatun_decode_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(gatun_decode_fuzzer PRIVATE gatun_core)
+target_compile_options(gatun_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+
+add_executable(gatun_fuzz_seeds MakeSeeds.cpp ../test/TestMeshes.cpp)
+target_link_libraries(gatun_fuzz_seeds PRIVATE gatun_core)
+target_link_options(gatun_fuzz_seeds PRIVATE -fsanitize=address,undefined)
