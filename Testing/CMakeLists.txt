@@ -1,0 +1,209 @@
+# Gatun tests, generators, examples and benchmark. Added by the top-level CMakeLists.txt when the
+# VTK module is enabled. Everything generated goes to the build tree (${GATUN_TEST_DATA}).
+# IOParallel (vtkMultiBlockPLOT3DReader, for the combustor) and FiltersVerdict are not among the
+# top-level's components. Finding them here creates the imported targets of their external
+# dependencies (JsonCpp, MPI) in this directory only, while VTK's own targets, created at the top
+# level, link to them: promote the ones this call creates to global so generation succeeds.
+set(_gatun_ext_targets JsonCpp::JsonCpp MPI::MPI_C MPI::MPI_CXX)
+set(_gatun_new_targets)
+foreach(_t IN LISTS _gatun_ext_targets)
+  if(NOT TARGET ${_t})
+    list(APPEND _gatun_new_targets ${_t})
+  endif()
+endforeach()
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel CommonSystem IOCore IOLegacy IOXML IOParallel
+  IOExodus FiltersCore FiltersGeneral FiltersVerdict)
+foreach(_t IN LISTS _gatun_new_targets)
+  if(TARGET ${_t})
+    set_target_properties(${_t} PROPERTIES IMPORTED_GLOBAL TRUE)
+  endif()
+endforeach()
+
+set(GATUN_TEST_DATA "${CMAKE_BINARY_DIR}/Testing/Data")
+set(GATUN_TEST_TEMP "${CMAKE_BINARY_DIR}/Testing/Temp")
+file(MAKE_DIRECTORY "${GATUN_TEST_DATA}" "${GATUN_TEST_TEMP}")
+# The NASA combustor lives next to the repository, never in it.
+set(GATUN_COMBUSTOR_DIR "${CMAKE_SOURCE_DIR}/../shared/data/nasa-combustor"
+  CACHE PATH "Directory holding combxyz.bin and combq.bin (the NASA combustion chamber)")
+set(GATUN_SKIP_CODE 77)
+
+# ---------------------------------------------------------------- helpers shared by all tests
+add_library(gatunTestSupport STATIC
+  Common/GatunTestUtilities.cxx
+  Generators/MeshGenerators.cxx)
+target_include_directories(gatunTestSupport PUBLIC
+  "${CMAKE_CURRENT_SOURCE_DIR}/Common" "${CMAKE_CURRENT_SOURCE_DIR}/Generators")
+target_link_libraries(gatunTestSupport PUBLIC
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOLegacy VTK::IOXML
+  VTK::IOParallel VTK::FiltersCore VTK::FiltersGeneral)
+target_compile_options(gatunTestSupport PRIVATE -Wall -Wextra)
+
+add_executable(gatunGenerateMeshes Generators/GenerateMeshes.cxx)
+target_link_libraries(gatunGenerateMeshes PRIVATE gatunTestSupport)
+add_executable(gatunLoadCombustor Generators/LoadCombustor.cxx)
+target_link_libraries(gatunLoadCombustor PRIVATE gatunTestSupport)
+
+# ---------------------------------------------------------------- the meshes
+# Must match gatuntest::MeshSpecs() (checked by the test gatun.meshes.list).
+set(GATUN_TET_MESHES
+  curv_small_f32 curv_small_f64 curv_medium_f32 curv_medium_f64
+  tetgen_holed tetgen_cavity
+  delaunay_small delaunay_medium delaunay_alpha
+  edge_components edge_cavity_grid edge_nonmanifold_edge edge_nonmanifold_vertex
+  edge_unused_points edge_duplicate_points edge_zero_volume edge_inverted edge_repeated_vertex
+  edge_single_tet edge_empty edge_points_only edge_arrays edge_idtype_arrays)
+set(GATUN_MEMORY_ONLY_MESHES edge_unnamed_array) # a .vtu cannot hold them
+set(GATUN_LARGE_MESHES curv_large_f32 tetgen_holed_bench)
+set(GATUN_NONTET_MESHES hex_grid_small edge_hexahedron edge_mixed_cells)
+
+if(NOT TARGET Gatun::vtkGatun)
+  message(STATUS "Gatun tests: the vtkGatun module is not built; only the generators are.")
+  return()
+endif()
+
+# ---------------------------------------------------------------- test programs
+add_library(gatunTestDriverSupport STATIC Cxx/GatunTestDriverUtilities.cxx)
+target_include_directories(gatunTestDriverSupport PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
+target_link_libraries(gatunTestDriverSupport PUBLIC gatunTestSupport Gatun::vtkGatun)
+
+foreach(_exe TestGatunRoundTrip TestGatunComparators TestGatunNonTetrahedral TestGatunCorruption)
+  add_executable(${_exe} Cxx/${_exe}.cxx)
+  target_link_libraries(${_exe} PRIVATE gatunTestDriverSupport VTK::FiltersVerdict)
+  target_compile_options(${_exe} PRIVATE -Wall -Wextra)
+endforeach()
+add_executable(gatunMeshCheck Cxx/GatunMeshCheck.cxx)
+target_link_libraries(gatunMeshCheck PRIVATE gatunTestSupport)
+
+set(_gatun_cli "$<TARGET_FILE:gatun>")
+set(_gatun_check "$<TARGET_FILE:gatunMeshCheck>")
+set(_gatun_timeout timeout --signal=KILL 900)
+
+# Every test runs under `timeout` as well as ctest's TIMEOUT: a hang is a failure, not a stall.
+function(gatun_add_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "COMMAND;LABELS;FIXTURES;ENVIRONMENT" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  add_test(NAME ${name} COMMAND timeout --signal=KILL ${T_TIMEOUT} ${T_COMMAND})
+  set_tests_properties(${name} PROPERTIES
+    TIMEOUT ${T_TIMEOUT}
+    SKIP_RETURN_CODE ${GATUN_SKIP_CODE}
+    LABELS "${T_LABELS}")
+  if(T_FIXTURES)
+    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "${T_FIXTURES}")
+  endif()
+  if(T_ENVIRONMENT)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${T_ENVIRONMENT}")
+  endif()
+endfunction()
+
+# ---------------------------------------------------------------- generated data (fixture)
+add_test(NAME gatun.meshes.generate
+  COMMAND gatunGenerateMeshes --out "${GATUN_TEST_DATA}" --work "${GATUN_TEST_TEMP}/tetgen")
+set_tests_properties(gatun.meshes.generate PROPERTIES
+  FIXTURES_SETUP gatun_meshes LABELS "generate" TIMEOUT 300)
+add_test(NAME gatun.meshes.list
+  COMMAND gatunGenerateMeshes --check-list
+    ${GATUN_TET_MESHES} ${GATUN_MEMORY_ONLY_MESHES} ${GATUN_LARGE_MESHES} ${GATUN_NONTET_MESHES})
+set_tests_properties(gatun.meshes.list PROPERTIES LABELS "generate")
+
+gatun_add_test(gatun.comparators COMMAND $<TARGET_FILE:TestGatunComparators> LABELS "vtk")
+
+# ---------------------------------------------------------------- VTK writer/reader round trips
+foreach(_mesh IN LISTS GATUN_TET_MESHES GATUN_MEMORY_ONLY_MESHES)
+  gatun_add_test(gatun.vtk.${_mesh}.order
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}"
+    LABELS "vtk")
+  gatun_add_test(gatun.vtk.${_mesh}.noorder
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}" --no-order
+    LABELS "vtk")
+endforeach()
+foreach(_mesh curv_medium_f32 delaunay_small edge_arrays)
+  gatun_add_test(gatun.vtk.${_mesh}.nogeneric
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}" --no-generic
+    LABELS "vtk")
+endforeach()
+foreach(_mesh IN LISTS GATUN_LARGE_MESHES)
+  gatun_add_test(gatun.vtk.${_mesh}.order
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}" --quick
+    LABELS "vtk;large" TIMEOUT 600)
+  gatun_add_test(gatun.vtk.${_mesh}.noorder
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}" --quick --no-order
+    LABELS "vtk;large" TIMEOUT 600)
+endforeach()
+gatun_add_test(gatun.vtk.combustor.order
+  COMMAND $<TARGET_FILE:TestGatunRoundTrip> --combustor "${GATUN_COMBUSTOR_DIR}" --temp "${GATUN_TEST_TEMP}"
+  LABELS "vtk;combustor")
+gatun_add_test(gatun.vtk.combustor.noorder
+  COMMAND $<TARGET_FILE:TestGatunRoundTrip> --combustor "${GATUN_COMBUSTOR_DIR}" --temp "${GATUN_TEST_TEMP}" --no-order
+  LABELS "vtk;combustor")
+
+# ---------------------------------------------------------------- non-tetrahedral input
+foreach(_mesh IN LISTS GATUN_NONTET_MESHES)
+  gatun_add_test(gatun.nontet.${_mesh}.refuse
+    COMMAND $<TARGET_FILE:TestGatunNonTetrahedral> refuse --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}"
+    LABELS "vtk;nontet")
+  gatun_add_test(gatun.nontet.${_mesh}.tetrahedralize
+    COMMAND $<TARGET_FILE:TestGatunNonTetrahedral> tetrahedralize --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}"
+    LABELS "vtk;nontet")
+endforeach()
+gatun_add_test(gatun.nontet.curv_small_f32.tetrahedralize_unchanged
+  COMMAND $<TARGET_FILE:TestGatunNonTetrahedral> tetrahedralize --mesh curv_small_f32 --temp "${GATUN_TEST_TEMP}"
+  LABELS "vtk;nontet")
+
+# ---------------------------------------------------------------- corrupted files
+target_link_libraries(TestGatunCorruption PRIVATE gatun_core)
+foreach(_mesh edge_single_tet edge_points_only edge_arrays edge_nonmanifold_edge curv_small_f64)
+  gatun_add_test(gatun.corrupt.${_mesh}
+    COMMAND $<TARGET_FILE:TestGatunCorruption> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}"
+    LABELS "corrupt")
+endforeach()
+gatun_add_test(gatun.corrupt.tetgen_cavity
+  COMMAND $<TARGET_FILE:TestGatunCorruption> --mesh tetgen_cavity --temp "${GATUN_TEST_TEMP}"
+    --spread 300 --positions 16
+  LABELS "corrupt")
+gatun_add_test(gatun.corrupt.curv_small_f32.noorder
+  COMMAND $<TARGET_FILE:TestGatunCorruption> --mesh curv_small_f32 --temp "${GATUN_TEST_TEMP}" --no-order
+  LABELS "corrupt")
+foreach(_mesh edge_arrays curv_small_f32)
+  gatun_add_test(gatun.cli.corrupt.${_mesh}
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_corrupt.sh" ${_gatun_cli}
+      "${GATUN_TEST_DATA}/${_mesh}.vtu" "${GATUN_TEST_TEMP}/cli-corrupt"
+    LABELS "cli;corrupt" FIXTURES gatun_meshes)
+endforeach()
+
+# ---------------------------------------------------------------- the gatun CLI
+foreach(_mesh IN LISTS GATUN_TET_MESHES)
+  gatun_add_test(gatun.cli.${_mesh}
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_roundtrip.sh" ${_gatun_cli} ${_gatun_check}
+      "${GATUN_TEST_DATA}/${_mesh}.vtu" "${GATUN_TEST_TEMP}/cli"
+    LABELS "cli" FIXTURES gatun_meshes)
+endforeach()
+foreach(_mesh curv_small_f64 tetgen_cavity)
+  gatun_add_test(gatun.cli.${_mesh}.legacy_vtk
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_roundtrip.sh" ${_gatun_cli} ${_gatun_check}
+      "${GATUN_TEST_DATA}/${_mesh}.vtu" "${GATUN_TEST_TEMP}/cli-legacy" --legacy
+    LABELS "cli" FIXTURES gatun_meshes)
+endforeach()
+gatun_add_test(gatun.cli.combustor
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_roundtrip.sh" ${_gatun_cli} ${_gatun_check}
+    "${GATUN_TEST_TEMP}/cli-combustor/combustor.vtu" "${GATUN_TEST_TEMP}/cli-combustor"
+    --combustor $<TARGET_FILE:gatunLoadCombustor> "${GATUN_COMBUSTOR_DIR}"
+  LABELS "cli;combustor")
+foreach(_mesh IN LISTS GATUN_NONTET_MESHES)
+  gatun_add_test(gatun.cli.${_mesh}.nontet
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_nontet.sh" ${_gatun_cli} ${_gatun_check}
+      "${GATUN_TEST_DATA}/${_mesh}.vtu" "${GATUN_TEST_TEMP}/cli-nontet"
+    LABELS "cli;nontet" FIXTURES gatun_meshes)
+endforeach()
+
+# ---------------------------------------------------------------- Python
+set(GATUN_PYTHONPATH "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/python3/dist-packages")
+gatun_add_test(gatun.python.roundtrip
+  COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestGatunPython.py"
+    --temp "${GATUN_TEST_TEMP}/python"
+    --vtu "${GATUN_TEST_DATA}/curv_small_f64.vtu" "${GATUN_TEST_DATA}/tetgen_cavity.vtu"
+          "${GATUN_TEST_DATA}/edge_arrays.vtu" "${GATUN_TEST_DATA}/edge_empty.vtu"
+  LABELS "python" FIXTURES gatun_meshes
+  ENVIRONMENT "PYTHONPATH=${GATUN_PYTHONPATH}")
