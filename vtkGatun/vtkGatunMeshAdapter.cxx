@@ -76,8 +76,7 @@ int ToVTKType(ScalarType type)
     case ScalarType::UInt32:
       return VTK_TYPE_UINT32;
     case ScalarType::Int64:
-      // vtkIdTypeArray: what VTK filters expect of global ids and original-id arrays.
-      return sizeof(vtkIdType) == 8 ? VTK_ID_TYPE : VTK_TYPE_INT64;
+      return VTK_TYPE_INT64;
     case ScalarType::UInt64:
       return VTK_TYPE_UINT64;
     case ScalarType::Float32:
@@ -346,9 +345,12 @@ bool vtkGatunMeshAdapter::ToMesh(vtkUnstructuredGrid* grid, gatun::Mesh& mesh, s
 
 //------------------------------------------------------------------------------
 vtkAbstractArray* vtkGatunMeshAdapter::ArrayFromGatun(
-  const gatun::DataArray& in, std::string& error)
+  const gatun::DataArray& in, bool isIds, std::string& error)
 {
-  vtkAbstractArray* out = vtkAbstractArray::CreateArray(ToVTKType(in.type));
+  // The format has one 64-bit signed type. VTK requires global ids to be a vtkIdTypeArray, and
+  // pedigree ids normally are; every other 64-bit array becomes vtkTypeInt64Array.
+  const bool idType = isIds && in.type == ScalarType::Int64 && sizeof(vtkIdType) == 8;
+  vtkAbstractArray* out = vtkAbstractArray::CreateArray(idType ? VTK_ID_TYPE : ToVTKType(in.type));
   vtkDataArray* numeric = vtkDataArray::SafeDownCast(out);
   if (!out || (in.type != ScalarType::String && !numeric) ||
     (numeric && in.bytes.size() % (scalarSize(in.type) * std::max<uint32_t>(in.components, 1))))
@@ -387,9 +389,12 @@ bool vtkGatunMeshAdapter::AttributesFromGatun(const gatun::AttributeSet& in, con
   vtkDataSetAttributes* attributes, std::string& error)
 {
   attributes->Initialize();
-  for (const gatun::DataArray& array : in.arrays)
+  for (size_t i = 0; i < in.arrays.size(); ++i)
   {
-    auto out = vtk::TakeSmartPointer(ArrayFromGatun(array, error));
+    const int index = static_cast<int>(i);
+    const bool isIds = in.active[vtkDataSetAttributes::GLOBALIDS] == index ||
+      in.active[vtkDataSetAttributes::PEDIGREEIDS] == index;
+    auto out = vtk::TakeSmartPointer(ArrayFromGatun(in.arrays[i], isIds, error));
     if (!out || !AddArrayKeepingIndex(attributes, out, where, error))
     {
       return false;
@@ -416,7 +421,7 @@ bool vtkGatunMeshAdapter::PointsFromGatun(
     error = "The point coordinates must be numeric with 3 components.";
     return false;
   }
-  auto coordinates = vtk::TakeSmartPointer(ArrayFromGatun(mesh.points, error));
+  auto coordinates = vtk::TakeSmartPointer(ArrayFromGatun(mesh.points, false, error));
   if (!coordinates)
   {
     return false;
@@ -463,7 +468,7 @@ bool vtkGatunMeshAdapter::FromMesh(
   vtkNew<vtkFieldData> fields;
   for (const gatun::DataArray& array : mesh.fieldData)
   {
-    auto out = vtk::TakeSmartPointer(ArrayFromGatun(array, error));
+    auto out = vtk::TakeSmartPointer(ArrayFromGatun(array, false, error));
     if (!out || !AddArrayKeepingIndex(fields, out, "field", error))
     {
       return false;

@@ -12,9 +12,11 @@
  * - point and cell arrays must be numeric (vtkDataArray, not vtkBitArray);
  * - point ids must fit in 32 bits.
  *
- * VTK types that share a width come back as one VTK type: char and signed char as signed char,
- * long, long long and vtkIdType as vtkIdType (what VTK filters expect of id arrays), unsigned
- * long as unsigned long long. The values are the same bits.
+ * The format records width and signedness, not the C type, so VTK types that share a width come
+ * back as one VTK type (the values are the same bits): char as signed char, long as long long,
+ * unsigned long as unsigned long long. A 64-bit signed array that is the active global or
+ * pedigree ids comes back as vtkIdTypeArray (VTK requires that of global ids); any other as
+ * vtkTypeInt64Array, so a vtkIdTypeArray that is not an id attribute comes back as long long.
  *
  * This class is private to the module (not wrapped for Python): its interface is gatun::Mesh.
  */
@@ -68,7 +70,8 @@ private:
   static bool PointsToGatun(vtkUnstructuredGrid* grid, gatun::Mesh& mesh, std::string& error);
   static bool CellsToGatun(vtkUnstructuredGrid* grid, gatun::Mesh& mesh, std::string& error);
 
-  static vtkAbstractArray* ArrayFromGatun(const gatun::DataArray& array, std::string& error);
+  static vtkAbstractArray* ArrayFromGatun(
+    const gatun::DataArray& array, bool isIds, std::string& error);
   static bool AttributesFromGatun(const gatun::AttributeSet& in, const char* where,
     vtkDataSetAttributes* attributes, std::string& error);
   static bool PointsFromGatun(const gatun::Mesh& mesh, vtkUnstructuredGrid* grid,

@@ -13,6 +13,7 @@
 
 #include "gatun/Decoder.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <system_error>
 
@@ -20,8 +21,8 @@ vtkStandardNewMacro(vtkGatunReader);
 
 namespace
 {
-// Names for a vtkDataArraySelection. Unnamed arrays cannot be selected by name, so they are
-// left out of the selection and always decoded.
+// Names for a vtkDataArraySelection. Unnamed arrays cannot be selected by name: they are left
+// out of the selection and always read.
 std::vector<const char*> SelectableNames(const std::vector<gatun::ArrayInfo>& arrays)
 {
   std::vector<const char*> names;
@@ -40,10 +41,39 @@ bool AllEnabled(vtkDataArraySelection* selection)
   return selection->GetNumberOfArraysEnabled() == selection->GetNumberOfArrays();
 }
 
+bool HasUnnamed(const std::vector<gatun::ArrayInfo>& arrays)
+{
+  return std::any_of(arrays.begin(), arrays.end(),
+    [](const gatun::ArrayInfo& array) { return array.name.empty(); });
+}
+
+// Remove the disabled arrays from a decoded set, keeping unnamed ones, and renumber the active
+// attributes to match.
+void DropDisabled(gatun::AttributeSet& set, vtkDataArraySelection* selection)
+{
+  gatun::AttributeSet kept;
+  for (size_t i = 0; i < set.arrays.size(); ++i)
+  {
+    gatun::DataArray& array = set.arrays[i];
+    if (!array.name.empty() && !selection->ArrayIsEnabled(array.name.c_str()))
+    {
+      continue;
+    }
+    for (int kind = 0; kind < gatun::kAttributeKinds; ++kind)
+    {
+      if (set.active[kind] == static_cast<int32_t>(i))
+      {
+        kept.active[kind] = static_cast<int32_t>(kept.arrays.size());
+      }
+    }
+    kept.arrays.push_back(std::move(array));
+  }
+  set = std::move(kept);
+}
+
 std::vector<std::string> EnabledNames(vtkDataArraySelection* selection)
 {
-  // "" stands for the unnamed arrays, which the selection cannot switch off.
-  std::vector<std::string> names{ std::string() };
+  std::vector<std::string> names;
   for (int i = 0; i < selection->GetNumberOfArrays(); ++i)
   {
     if (selection->GetArraySetting(i))
@@ -97,7 +127,9 @@ int vtkGatunReader::CanReadFile(const char* filename)
 {
   std::vector<uint8_t> bytes;
   gatun::FileInfo info;
-  return filename && gatun::readFile(filename, bytes) &&
+  std::error_code ec;
+  return filename && std::filesystem::is_regular_file(filename, ec) &&
+      gatun::readFile(filename, bytes) &&
       gatun::readInfo(bytes.data(), bytes.size(), info)
     ? 1
     : 0;
@@ -144,6 +176,11 @@ bool vtkGatunReader::ReadBytes()
   {
     return this->Fail(vtkErrorCode::FileNotFoundError, "the file does not exist.");
   }
+  // Directories and devices are refused here, before anything sizes a buffer from them.
+  if (!std::filesystem::is_regular_file(this->FileName, ec))
+  {
+    return this->Fail(vtkErrorCode::CannotOpenFileError, "not a regular file.");
+  }
   const std::string key = this->FileKey();
   gatun::Status status = gatun::readFile(this->FileName, this->Bytes);
   if (!status)
@@ -164,6 +201,7 @@ void vtkGatunReader::UpdateSelections(const gatun::FileInfo& info)
   names = SelectableNames(info.cellArrays);
   this->CellDataArraySelection->SetArrays(names.data(), static_cast<int>(names.size()));
   this->UpdatingSelections = false;
+  this->FileHasUnnamedArrays = HasUnnamed(info.pointArrays) || HasUnnamed(info.cellArrays);
 }
 
 //------------------------------------------------------------------------------
@@ -192,8 +230,12 @@ int vtkGatunReader::RequestInformation(
 bool vtkGatunReader::Decode(vtkUnstructuredGrid* output)
 {
   gatun::DecoderOptions options;
-  options.allArrays =
-    AllEnabled(this->PointDataArraySelection) && AllEnabled(this->CellDataArraySelection);
+  const bool partial =
+    !AllEnabled(this->PointDataArraySelection) || !AllEnabled(this->CellDataArraySelection);
+  // The core selects arrays by name, which cannot reach unnamed arrays: a file that has some is
+  // decoded whole and the disabled arrays dropped afterwards.
+  const bool dropAfterwards = partial && this->FileHasUnnamedArrays;
+  options.allArrays = !partial || dropAfterwards;
   if (!options.allArrays)
   {
     options.pointArrays = EnabledNames(this->PointDataArraySelection);
@@ -212,6 +254,11 @@ bool vtkGatunReader::Decode(vtkUnstructuredGrid* output)
   if (!status)
   {
     return this->Fail(vtkGatunMeshAdapter::ErrorCodeFor(status.code()), status.message());
+  }
+  if (dropAfterwards)
+  {
+    DropDisabled(mesh.pointData, this->PointDataArraySelection);
+    DropDisabled(mesh.cellData, this->CellDataArraySelection);
   }
   std::string problem;
   if (!vtkGatunMeshAdapter::FromMesh(mesh, output, problem))

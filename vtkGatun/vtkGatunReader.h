@@ -5,7 +5,9 @@
  * vtkGatunReader gives back exactly what vtkGatunWriter stored: points, tetrahedra, point, cell
  * and field data and the active attributes. RequestInformation reads only the file's header and
  * metadata and lists the point and cell arrays in PointDataArraySelection and
- * CellDataArraySelection; disabled arrays are not decoded at all.
+ * CellDataArraySelection; disabled arrays are not decoded at all. Unnamed arrays cannot be
+ * listed and are always read (a file with unnamed arrays is decoded whole when some array is
+ * disabled, and the disabled arrays are dropped afterwards).
  *
  * The file is read once per update: the bytes read for RequestInformation are handed to
  * RequestData and released after decoding.
@@ -119,6 +121,7 @@ private:
 
   vtkCallbackCommand* SelectionObserver = nullptr;
   bool UpdatingSelections = false;
+  bool FileHasUnnamedArrays = false;
   // The file bytes between RequestInformation and RequestData, and which file state they are
   // (name, size, modification time), so a file changed in between is read again.
   std::vector<uint8_t> Bytes;

@@ -211,6 +211,25 @@ bool IsExodusFile(const std::string& path)
     ext == ".gen";
 }
 
+// gatun::readFile on a directory or a device would try to size a buffer from nonsense; only
+// regular files get that far.
+std::string NotAFileProblem(const std::string& path)
+{
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec))
+  {
+    return std::string();
+  }
+  return std::filesystem::exists(path, ec) ? "not a regular file" : "no such file";
+}
+
+gatun::Status ReadFileBytes(const std::string& path, std::vector<uint8_t>& bytes)
+{
+  const std::string problem = NotAFileProblem(path);
+  return problem.empty() ? gatun::readFile(path, bytes)
+                         : gatun::Status(gatun::StatusCode::IoError, problem);
+}
+
 //------------------------------------------------------------------------------
 // Blocks become one grid. Exodus gives each block its own copy of shared nodes; merging exactly
 // coincident points (tolerance 0) stitches the blocks back together along their common faces.
@@ -297,10 +316,10 @@ vtkSmartPointer<vtkDataObject> RunReader(const std::string& path)
 // Read any supported mesh file as one unstructured grid; nullptr after printing an error.
 vtkSmartPointer<vtkUnstructuredGrid> ReadGrid(const std::string& path)
 {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
+  const std::string problem = NotAFileProblem(path);
+  if (!problem.empty())
   {
-    Fail(path, std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
+    Fail(path, problem);
     return nullptr;
   }
   vtkSmartPointer<vtkDataObject> data = RunReader(path);
@@ -501,7 +520,7 @@ bool LoadMesh(const std::string& path, bool tetrahedralize, gatun::Mesh& mesh)
   if (IsGatunFile(path))
   {
     std::vector<uint8_t> bytes;
-    gatun::Status status = gatun::readFile(path, bytes);
+    gatun::Status status = ReadFileBytes(path, bytes);
     status = status ? gatun::decode(bytes.data(), bytes.size(), mesh) : status;
     if (!status)
     {
@@ -562,7 +581,7 @@ int Compress(const Arguments& args)
   }
   std::vector<uint8_t> bytes;
   gatun::FileInfo info;
-  gatun::Status status = gatun::readFile(out, bytes);
+  gatun::Status status = ReadFileBytes(out, bytes);
   status = status ? gatun::readInfo(bytes.data(), bytes.size(), info) : status;
   if (!status)
   {
@@ -611,7 +630,7 @@ int InfoOfGatunFile(const Arguments& args)
   const std::string& path = args.files[0];
   std::vector<uint8_t> bytes;
   gatun::FileInfo info;
-  gatun::Status status = gatun::readFile(path, bytes);
+  gatun::Status status = ReadFileBytes(path, bytes);
   status = status ? gatun::readInfo(bytes.data(), bytes.size(), info) : status;
   if (!status)
   {
