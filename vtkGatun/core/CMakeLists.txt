@@ -26,6 +26,9 @@ add_library(gatun_core STATIC
   src/Encoder.cpp
   src/TetStream.cpp
   src/Decoder.cpp
+  src/render/Camera.cpp
+  src/render/TransferFunction.cpp
+  src/render/Optics.cpp
 )
 add_library(Gatun::core ALIAS gatun_core)
 target_include_directories(gatun_core PUBLIC

@@ -3,6 +3,7 @@ add_executable(gatun_core_tests
   TestMeshes.cpp
   CodecRoundTripTest.cpp
   CorruptionTest.cpp
+  OpticsTest.cpp
 )
 target_link_libraries(gatun_core_tests PRIVATE gatun_core GTest::gtest_main)
 target_include_directories(gatun_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../src)

@@ -1,0 +1,99 @@
+// Gatun core: the on-the-fly object-space ray caster of Section 4 (public API, no VTK types).
+// Tetrahedra are taken from a TetStream as they decode; rays are attached to faces, advanced
+// tetrahedron by tetrahedron, and every tetrahedron and face is freed as soon as it is done.
+#pragma once
+#include "gatun/Status.h"
+#include "gatun/TetStream.h"
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace gatun {
+
+/// A pinhole or parallel camera, VTK conventions: pixel (i, j) has its centre at (i + 0.5, j + 0.5),
+/// j = 0 is the bottom row; viewAngle is the full vertical angle in degrees (perspective);
+/// parallelScale is half the viewport height in world units (parallel). Rays start at the near
+/// plane and end at the far plane (distances along the view direction from the position).
+struct Camera {
+  double position[3] = {0, 0, 1};
+  double focalPoint[3] = {0, 0, 0};
+  double viewUp[3] = {0, 1, 0};
+  bool parallel = false;
+  double viewAngle = 30.0;
+  double parallelScale = 1.0;
+  double nearClip = 1e-3, farClip = 1e3;
+  int width = 256, height = 256;
+};
+
+/// A ray through a pixel centre: origin on the near plane, unit direction, and the parameter
+/// range [tNear, tFar] in world distance along `direction` from `origin`... see rayForPixel().
+struct Ray {
+  double origin[3];
+  double direction[3]; // unit length
+  double tMax;         // distance from origin to the far plane along the ray
+};
+Ray rayForPixel(const Camera& c, int i, int j);
+
+/// Piecewise-linear transfer functions of the scalar, clamped to the end values outside their
+/// nodes (vtkColorTransferFunction in RGB space, vtkPiecewiseFunction), and VTK's unstructured
+/// optical model: attenuation per world unit = opacity / unitDistance; emission = RGB x attenuation.
+struct TransferFunction {
+  std::vector<double> colorX;                  // increasing
+  std::vector<std::array<double, 3>> colorRGB; // one per colorX
+  std::vector<double> opacityX;                // increasing
+  std::vector<double> opacity;                 // one per opacityX
+  double unitDistance = 1.0;
+  std::array<double, 3> color(double s) const;
+  double opacityAt(double s) const;
+};
+
+enum class Integrator : uint8_t {
+  Exact = 0,  // exact integral of a linear scalar through each piece, split at every colour and
+              // opacity node, with a cancellation-free closed form (default)
+  Sampled = 1 // the paper's unit-distance sampling at RenderOptions::sampleDistance
+};
+
+/// Which values are the scalar: a point array or a cell array of the stream, one component or
+/// the magnitude (component = -1).
+struct ScalarSelection {
+  bool cellData = false;
+  size_t which = 0;   // index into StreamOptions::pointArrays / cellArrays
+  int component = 0;  // -1: magnitude
+};
+
+struct RenderOptions {
+  Integrator integrator = Integrator::Exact;
+  double sampleDistance = 0; // Sampled: world units (0 = unitDistance / 4)
+  int threads = 2;
+  /// Per-pixel limit (world distance along the ray from its origin) from opaque geometry
+  /// already drawn; empty = none. Row-major, width x height.
+  std::vector<float> depthLimit;
+  /// Called now and then with the fraction of tetrahedra decoded and the image so far; return
+  /// false to stop early (the image then holds what was composited).
+  std::function<bool(double)> progress;
+};
+
+/// What a render did. Tetrahedra "touched" had at least one ray through them; "skipped" none
+/// (outside the view, between pixel centres, or fully transparent) and were freed after their
+/// classification.
+struct RenderCounters {
+  uint64_t tetsDecoded = 0, tetsTouched = 0, tetsSkipped = 0, tetsForced = 0;
+  uint64_t peakLiveTets = 0, peakLiveFaces = 0, peakRaysInFlight = 0, peakBytes = 0;
+  uint64_t segments = 0, pieces = 0;
+  double firstPartialSeconds = 0, totalSeconds = 0;
+};
+
+/// Premultiplied RGBA, row-major from the bottom row, composited front to back over nothing.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<float> rgba;
+};
+
+/// Renders the stream (opened with the arrays the selection refers to). The stream is consumed.
+Status renderStream(TetStream& stream, const ScalarSelection& scalar, const Camera& camera,
+                    const TransferFunction& tf, const RenderOptions& options, Image& image,
+                    RenderCounters* counters = nullptr);
+
+} // namespace gatun

@@ -1,0 +1,149 @@
+#include "Optics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace gatun {
+namespace {
+
+/// erfcx(x) = exp(x^2) erfc(x) for x >= 0.
+double erfcx(double x) {
+  if (x < 25.0) return std::exp(x * x) * std::erfc(x);
+  const double x2 = x * x; // asymptotic series
+  return (1.0 / (x * std::sqrt(M_PI))) * (1.0 - 1.0 / (2 * x2) + 3.0 / (4 * x2 * x2) - 15.0 / (8 * x2 * x2 * x2));
+}
+
+/// Dawson's integral F(x) = exp(-x^2) int_0^x exp(t^2) dt, x >= 0 (Rybicki's method, h = 0.2).
+double dawson(double x) {
+  if (x < 0.2) { // F(x) = sum_n (-2 x^2)^n x / (1 3 5 ... (2n+1))
+    double term = x, sum = x;
+    for (int n = 1; n < 30 && std::abs(term) > 1e-18 * std::abs(sum); ++n) {
+      term *= -2 * x * x / (2 * n + 1);
+      sum += term;
+    }
+    return sum;
+  }
+  if (x > 50.0) {
+    const double x2 = x * x;
+    return 0.5 / x * (1 + 1 / (2 * x2) + 3 / (4 * x2 * x2));
+  }
+  const double h = 0.2;
+  const int n0 = 2 * int(0.5 * x / h + 0.5);
+  const double xp = x - n0 * h;
+  double e1 = std::exp(2 * xp * h), e2 = e1 * e1, d1 = n0 + 1, d2 = d1 - 2, sum = 0;
+  double c[40];
+  for (int i = 0; i < 40; ++i) c[i] = std::exp(-((2 * i + 1) * h) * ((2 * i + 1) * h));
+  for (int i = 0; i < 40; ++i, d1 += 2, d2 -= 2, e1 *= e2) sum += c[i] * (e1 / d1 + 1.0 / (d2 * e1));
+  return 0.5641895835477563 * std::copysign(std::exp(-xp * xp), x) * sum; // 1/sqrt(pi)
+}
+
+/// int_0^1 u^k e^{-b u} du for k = 0..K.
+void moments(double b, int K, double* m) {
+  if (b > double(K) + 1.0) {
+    const double eb = std::exp(-b);
+    m[0] = -std::expm1(-b) / b;
+    for (int k = 1; k <= K; ++k) m[k] = (k * m[k - 1] - eb) / b; // stable for b > k
+    return;
+  }
+  for (int k = 0; k <= K; ++k) { // power series
+    double term = 1, sum = 0;
+    for (int n = 0; n < 60; ++n) {
+      double add = term / (k + n + 1);
+      sum += add;
+      if (std::abs(add) < 1e-17 * std::abs(sum)) break;
+      term *= -b / (n + 1);
+    }
+    m[k] = sum;
+  }
+}
+
+} // namespace
+
+double meanTransmittance(double D, double E) {
+  // Psi = int_0^1 exp(-(D u + a u^2)) du with a = (E - D) / 2.
+  const double a = 0.5 * (E - D);
+  if (std::abs(a) < 0.05) {
+    // exp(-a u^2) = 1 - a u^2 + a^2 u^4 / 2 - a^3 u^6 / 6 + a^4 u^8 / 24 - a^5 u^10 / 120
+    double m[11];
+    moments(D, 10, m);
+    return m[0] - a * m[2] + a * a / 2 * m[4] - a * a * a / 6 * m[6] + a * a * a * a / 24 * m[8] -
+           a * a * a * a * a / 120 * m[10];
+  }
+  const double zeta = std::exp(-0.5 * (D + E));
+  if (a > 0) {
+    const double s = std::sqrt(a);
+    return 0.5 * std::sqrt(M_PI) / s * (erfcx(D / (2 * s)) - zeta * erfcx(E / (2 * s)));
+  }
+  const double s = std::sqrt(-a);
+  return (dawson(D / (2 * s)) - zeta * dawson(E / (2 * s))) / s;
+}
+
+namespace {
+
+/// Breakpoints of the transfer functions strictly between s0 and s1, ordered from s0 to s1.
+void breakpoints(const TransferFunction& tf, double s0, double s1, std::vector<double>& out) {
+  out.clear();
+  const double lo = std::min(s0, s1), hi = std::max(s0, s1);
+  for (const auto* xs : {&tf.colorX, &tf.opacityX})
+    for (double x : *xs)
+      if (x > lo && x < hi) out.push_back(x);
+  if (s0 <= s1) std::sort(out.begin(), out.end());
+  else std::sort(out.begin(), out.end(), std::greater<double>());
+}
+
+Rgba piece(const TransferFunction& tf, double sf, double sb, double L) {
+  Rgba out;
+  if (!(L > 0)) return out;
+  const double tauF = tf.opacityAt(sf) / tf.unitDistance, tauB = tf.opacityAt(sb) / tf.unitDistance;
+  const double D = L * tauF, E = L * tauB;
+  if (D <= 0 && E <= 0) return out;
+  const auto cf = tf.color(sf), cb = tf.color(sb);
+  const double psi = meanTransmittance(D, E);
+  const double alpha = -std::expm1(-0.5 * (D + E)); // 1 - zeta, exact for tiny depths
+  const double zeta = 1.0 - alpha;
+  // For optical depths near 1e-16 these differences lose relative digits, but their absolute
+  // error stays ~1e-16, far below what any image can show.
+  const double wf = 1.0 - psi, wb = psi - zeta;
+  out.r = cf[0] * wf + cb[0] * wb;
+  out.g = cf[1] * wf + cb[1] * wb;
+  out.b = cf[2] * wf + cb[2] * wb;
+  out.a = alpha;
+  return out;
+}
+
+} // namespace
+
+Rgba integrateExact(const TransferFunction& tf, double s0, double s1, double L) {
+  Rgba acc;
+  if (!(L > 0)) return acc;
+  thread_local std::vector<double> bp;
+  breakpoints(tf, s0, s1, bp);
+  double prevS = s0, prevW = 0;
+  const double ds = s1 - s0;
+  for (size_t i = 0; i <= bp.size(); ++i) {
+    const double s = i < bp.size() ? bp[i] : s1;
+    const double w = i < bp.size() ? (s - s0) / ds : 1.0;
+    acc.over(piece(tf, prevS, s, (w - prevW) * L));
+    prevS = s;
+    prevW = w;
+  }
+  return acc;
+}
+
+Rgba integrateSampled(const TransferFunction& tf, double s0, double s1, double t0, double t1, double step) {
+  Rgba acc;
+  if (!(t1 > t0) || !(step > 0)) return acc;
+  double k = std::ceil(t0 / step);
+  for (double t = k * step; t < t1; t = (++k) * step) {
+    const double s = s0 + (s1 - s0) * (t - t0) / (t1 - t0);
+    const double tau = tf.opacityAt(s) / tf.unitDistance;
+    const double alpha = -std::expm1(-tau * step);
+    const auto c = tf.color(s);
+    Rgba smp{c[0] * alpha, c[1] * alpha, c[2] * alpha, alpha};
+    acc.over(smp);
+  }
+  return acc;
+}
+
+} // namespace gatun

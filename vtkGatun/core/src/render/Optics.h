@@ -1,0 +1,39 @@
+// Emission-absorption integration of one ray piece (VTK's unstructured model, see Render.h).
+// The scalar is linear along the piece; the piece is split at every colour and opacity node, so
+// colour and attenuation are linear on each sub-piece, where the integral is exact:
+//   C = c_f (1 - Psi) + c_b (Psi - zeta),  A = 1 - zeta,  zeta = exp(-L (tau_f + tau_b) / 2),
+// Psi the mean transmittance, in closed form through erfcx / Dawson's function with a series
+// where front and back attenuation nearly match (where the closed form cancels).
+#pragma once
+#include "gatun/Render.h"
+
+#include <array>
+
+namespace gatun {
+
+/// Premultiplied RGBA accumulated front to back.
+struct Rgba {
+  double r = 0, g = 0, b = 0, a = 0;
+  /// this = this over (back): this is in front.
+  void over(const Rgba& back) {
+    const double t = 1.0 - a;
+    r += t * back.r; g += t * back.g; b += t * back.b; a += t * back.a;
+  }
+  /// this = (front) over this: front is in front of what was accumulated.
+  void under(const Rgba& front) {
+    const double t = 1.0 - front.a;
+    r = front.r + t * r; g = front.g + t * g; b = front.b + t * b; a = front.a + t * a;
+  }
+};
+
+/// Mean transmittance over a piece with optical depths D = L tau_f and E = L tau_b at its ends.
+double meanTransmittance(double D, double E);
+
+/// Exact piece from s0 (at the front) to s1 (at the back), length L.
+Rgba integrateExact(const TransferFunction& tf, double s0, double s1, double L);
+
+/// Unit-distance sampling: samples at ray parameters k * step inside [t0, t1), scalar linear from
+/// s0 at t0 to s1 at t1; each sample has opacity 1 - exp(-tau step) and colour rgb x that.
+Rgba integrateSampled(const TransferFunction& tf, double s0, double s1, double t0, double t1, double step);
+
+} // namespace gatun

@@ -1,0 +1,33 @@
+// Piecewise-linear transfer functions, clamped at the ends (as VTK's with Clamping on).
+#include "gatun/Render.h"
+
+#include <algorithm>
+
+namespace gatun {
+namespace {
+template <typename Y, typename Lerp>
+Y evaluate(const std::vector<double>& xs, const std::vector<Y>& ys, double s, Lerp lerp, Y empty) {
+  if (xs.empty()) return empty;
+  if (!(s > xs.front())) return ys.front(); // also NaN: the first node
+  if (s >= xs.back()) return ys.back();
+  size_t hi = size_t(std::upper_bound(xs.begin(), xs.end(), s) - xs.begin());
+  size_t lo = hi - 1;
+  double w = xs[hi] > xs[lo] ? (s - xs[lo]) / (xs[hi] - xs[lo]) : 0.0;
+  return lerp(ys[lo], ys[hi], w);
+}
+} // namespace
+
+std::array<double, 3> TransferFunction::color(double s) const {
+  return evaluate<std::array<double, 3>>(
+      colorX, colorRGB, s,
+      [](const std::array<double, 3>& a, const std::array<double, 3>& b, double w) {
+        return std::array<double, 3>{a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w, a[2] + (b[2] - a[2]) * w};
+      },
+      std::array<double, 3>{1, 1, 1});
+}
+
+double TransferFunction::opacityAt(double s) const {
+  return evaluate<double>(opacityX, opacity, s, [](double a, double b, double w) { return a + (b - a) * w; }, 0.0);
+}
+
+} // namespace gatun

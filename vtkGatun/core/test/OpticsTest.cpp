@@ -1,0 +1,99 @@
+// The closed-form integrator against brute-force quadrature, on the hard cases: tiny and huge
+// optical depths, front and back attenuation nearly equal, opacity nodes that are not colour nodes.
+#include "render/Optics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace gatun;
+
+namespace {
+// Composite Simpson on [0,1] with n intervals, in long double.
+long double psiBrute(long double D, long double E, int n = 20000) {
+  auto f = [&](long double u) { return std::exp(-(D * u + 0.5L * (E - D) * u * u)); };
+  long double h = 1.0L / n, s = f(0) + f(1);
+  for (int i = 1; i < n; ++i) s += f(i * h) * (i % 2 ? 4 : 2);
+  return s * h / 3;
+}
+} // namespace
+
+TEST(Optics, MeanTransmittanceMatchesQuadrature) {
+  const double depths[] = {0, 1e-9, 1e-6, 1e-3, 0.1, 0.5, 1, 2, 5, 10, 30, 100};
+  for (double D : depths)
+    for (double E : depths) {
+      for (double eps : {0.0, 1e-12, 1e-7, 1e-3, 0.09, 0.11}) {
+        double e = E + eps;
+        double got = meanTransmittance(D, e);
+        double ref = double(psiBrute(D, e));
+        EXPECT_NEAR(got, ref, 1e-9 * std::max(1.0, ref) + 1e-12) << "D=" << D << " E=" << e;
+        EXPECT_TRUE(std::isfinite(got));
+      }
+    }
+}
+
+TEST(Optics, HugeDepthsStayFinite) {
+  for (double D : {1e3, 1e5, 1e7})
+    for (double E : {0.0, 1.0, 1e3, 1e7}) {
+      double p = meanTransmittance(D, E);
+      EXPECT_TRUE(std::isfinite(p));
+      EXPECT_GT(p, 0);
+      EXPECT_LE(p, 1.0 / std::min(D, E > 0 ? E : D) * 2.5 + 1e-300);
+    }
+}
+
+namespace {
+TransferFunction makeTf() {
+  TransferFunction tf;
+  tf.colorX = {0, 1};
+  tf.colorRGB = {{1, 0, 0}, {0, 0, 1}};
+  tf.opacityX = {0, 0.3, 0.35, 1}; // opacity breakpoints that are not colour breakpoints
+  tf.opacity = {0, 0.9, 0.05, 0.5};
+  tf.unitDistance = 0.5;
+  return tf;
+}
+
+// Brute force: fine Riemann sum of the emission-absorption integral.
+Rgba bruteForce(const TransferFunction& tf, double s0, double s1, double L, int n = 400000) {
+  Rgba acc;
+  double T = 1;
+  double dt = L / n;
+  for (int i = 0; i < n; ++i) {
+    double s = s0 + (s1 - s0) * (i + 0.5) / n;
+    double tau = tf.opacityAt(s) / tf.unitDistance;
+    auto c = tf.color(s);
+    double a = -std::expm1(-tau * dt);
+    acc.r += T * c[0] * a; acc.g += T * c[1] * a; acc.b += T * c[2] * a;
+    T *= 1 - a;
+  }
+  acc.a = 1 - T;
+  return acc;
+}
+} // namespace
+
+TEST(Optics, ExactPieceMatchesBruteForce) {
+  TransferFunction tf = makeTf();
+  for (double L : {1e-4, 0.1, 1.0, 5.0})
+    for (auto se : std::vector<std::pair<double, double>>{{0, 1}, {1, 0}, {0.31, 0.34}, {0.2, 0.2}, {-1, 2}}) {
+      Rgba got = integrateExact(tf, se.first, se.second, L);
+      Rgba ref = bruteForce(tf, se.first, se.second, L);
+      EXPECT_NEAR(got.r, ref.r, 2e-6) << L << " " << se.first << " " << se.second;
+      EXPECT_NEAR(got.b, ref.b, 2e-6);
+      EXPECT_NEAR(got.a, ref.a, 2e-6);
+    }
+}
+
+TEST(Optics, SplittingAPieceChangesNothing) {
+  // Integrating [s0, s1] at once equals compositing its two halves: pieces compose exactly.
+  TransferFunction tf = makeTf();
+  Rgba whole = integrateExact(tf, 0.1, 0.9, 2.0);
+  Rgba front = integrateExact(tf, 0.1, 0.5, 1.0);
+  front.over(integrateExact(tf, 0.5, 0.9, 1.0));
+  EXPECT_NEAR(whole.r, front.r, 1e-12);
+  EXPECT_NEAR(whole.a, front.a, 1e-12);
+  // And the back-to-front accumulation ("under") gives the same.
+  Rgba back = integrateExact(tf, 0.5, 0.9, 1.0);
+  back.under(integrateExact(tf, 0.1, 0.5, 1.0));
+  EXPECT_NEAR(whole.b, back.b, 1e-12);
+  EXPECT_NEAR(whole.a, back.a, 1e-12);
+}
