@@ -256,56 +256,84 @@ vtkSmartPointer<vtkUnstructuredGrid> MergeBlocks(vtkDataObject* data)
   append->SetMergePoints(append->GetNumberOfInputConnections(0) > 1);
   append->SetTolerance(0.0);
   append->Update();
-  return append->GetOutput();
+  vtkSmartPointer<vtkUnstructuredGrid> merged = append->GetOutput();
+  // vtkAppendFilter drops field data; the blocks of one file share theirs (title, QA records).
+  auto* first = vtkDataSet::SafeDownCast(append->GetInputDataObject(0, 0));
+  if (first && first->GetFieldData())
+  {
+    merged->GetFieldData()->ShallowCopy(first->GetFieldData());
+  }
+  return merged;
+}
+
+template <typename ReaderT>
+vtkSmartPointer<vtkAlgorithm> NewFileReader(const std::string& path)
+{
+  auto reader = vtkSmartPointer<ReaderT>::New();
+  reader->SetFileName(path.c_str());
+  return reader;
+}
+
+// Legacy files can hold several scalars, vectors, ... of which VTK reads only the first of each
+// kind unless told otherwise.
+vtkSmartPointer<vtkAlgorithm> NewLegacyReader(const std::string& path)
+{
+  auto legacy = vtkSmartPointer<vtkDataSetReader>::New();
+  legacy->SetFileName(path.c_str());
+  legacy->ReadAllScalarsOn();
+  legacy->ReadAllVectorsOn();
+  legacy->ReadAllNormalsOn();
+  legacy->ReadAllTensorsOn();
+  legacy->ReadAllColorScalarsOn();
+  legacy->ReadAllTCoordsOn();
+  legacy->ReadAllFieldsOn();
+  return legacy;
+}
+
+// The Exodus reader loads no result variables by default; a compressor should keep them all.
+vtkSmartPointer<vtkAlgorithm> NewExodusReader(const std::string& path)
+{
+  auto exodus = vtkSmartPointer<vtkExodusIIReader>::New();
+  exodus->SetFileName(path.c_str());
+  exodus->UpdateInformation();
+  exodus->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK_ELEM_CONN, 1);
+  exodus->SetAllArrayStatus(vtkExodusIIReader::NODAL, 1);
+  exodus->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK, 1);
+  return exodus;
+}
+
+vtkSmartPointer<vtkAlgorithm> NewReader(const std::string& path)
+{
+  const std::string ext = Extension(path);
+  if (ext == ".vtu")
+  {
+    return NewFileReader<vtkXMLUnstructuredGridReader>(path);
+  }
+  if (ext == ".pvtu")
+  {
+    return NewFileReader<vtkXMLPUnstructuredGridReader>(path);
+  }
+  if (ext == ".vtk")
+  {
+    return NewLegacyReader(path);
+  }
+  if (IsExodusFile(path))
+  {
+    return NewExodusReader(path);
+  }
+  if (IsGatunFile(path))
+  {
+    vtkSmartPointer<vtkAlgorithm> gtn = NewFileReader<vtkGatunReader>(path);
+    AttachProgress(gtn, "decompress");
+    return gtn;
+  }
+  return nullptr;
 }
 
 vtkSmartPointer<vtkDataObject> RunReader(const std::string& path)
 {
-  const std::string ext = Extension(path);
-  vtkSmartPointer<vtkAlgorithm> reader;
-  if (ext == ".vtu")
-  {
-    auto xml = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
-    xml->SetFileName(path.c_str());
-    reader = xml;
-  }
-  else if (ext == ".pvtu")
-  {
-    auto xml = vtkSmartPointer<vtkXMLPUnstructuredGridReader>::New();
-    xml->SetFileName(path.c_str());
-    reader = xml;
-  }
-  else if (ext == ".vtk")
-  {
-    auto legacy = vtkSmartPointer<vtkDataSetReader>::New();
-    legacy->SetFileName(path.c_str());
-    legacy->ReadAllScalarsOn();
-    legacy->ReadAllVectorsOn();
-    legacy->ReadAllNormalsOn();
-    legacy->ReadAllTensorsOn();
-    legacy->ReadAllColorScalarsOn();
-    legacy->ReadAllTCoordsOn();
-    legacy->ReadAllFieldsOn();
-    reader = legacy;
-  }
-  else if (IsGatunFile(path))
-  {
-    auto gtn = vtkSmartPointer<vtkGatunReader>::New();
-    gtn->SetFileName(path.c_str());
-    AttachProgress(gtn, "decompress");
-    reader = gtn;
-  }
-  else if (IsExodusFile(path))
-  {
-    auto exodus = vtkSmartPointer<vtkExodusIIReader>::New();
-    exodus->SetFileName(path.c_str());
-    exodus->UpdateInformation();
-    exodus->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK_ELEM_CONN, 1);
-    exodus->SetAllArrayStatus(vtkExodusIIReader::NODAL, 1);
-    exodus->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK, 1);
-    reader = exodus;
-  }
-  else
+  vtkSmartPointer<vtkAlgorithm> reader = NewReader(path);
+  if (!reader)
   {
     return nullptr;
   }
@@ -510,6 +538,14 @@ void PrintFileInfo(const std::string& path, const gatun::FileInfo& info)
             << info.bounds[4] << ", " << info.bounds[5] << "]\n";
   PrintArrays("point arrays", info.pointArrays);
   PrintArrays("cell arrays", info.cellArrays);
+  const bool hasFieldSection = std::any_of(info.sections.begin(), info.sections.end(),
+    [](const gatun::SectionSize& s) { return s.name == "field"; });
+  if (info.fieldArrays.empty() && hasFieldSection)
+  {
+    // The header lists field arrays only if the core reports them; the section says they exist.
+    std::cout << "field arrays: present (see section 'field'; not listed in the header)\n";
+    return;
+  }
   PrintArrays("field arrays", info.fieldArrays);
 }
 
