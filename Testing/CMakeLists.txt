@@ -207,3 +207,36 @@ gatun_add_test(gatun.python.roundtrip
           "${GATUN_TEST_DATA}/edge_arrays.vtu" "${GATUN_TEST_DATA}/edge_empty.vtu"
   LABELS "python" FIXTURES gatun_meshes
   ENVIRONMENT "PYTHONPATH=${GATUN_PYTHONPATH}")
+
+# ---------------------------------------------------------------- examples
+add_subdirectory("${CMAKE_SOURCE_DIR}/Examples" "${CMAKE_BINARY_DIR}/Examples")
+gatun_add_test(gatun.example.cxx
+  COMMAND $<TARGET_FILE:GatunExample> "${GATUN_TEST_TEMP}/example_cxx.gtn" LABELS "examples")
+gatun_add_test(gatun.example.cxx.file
+  COMMAND $<TARGET_FILE:GatunExample> "${GATUN_TEST_DATA}/tetgen_holed.vtu" "${GATUN_TEST_TEMP}/example_cxx_file.gtn"
+  LABELS "examples" FIXTURES gatun_meshes)
+gatun_add_test(gatun.example.python
+  COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Examples/Python/gatun_example.py" "${GATUN_TEST_TEMP}/example_py.gtn"
+  LABELS "examples;python" ENVIRONMENT "PYTHONPATH=${GATUN_PYTHONPATH}")
+gatun_add_test(gatun.example.demo
+  COMMAND bash "${CMAKE_SOURCE_DIR}/Examples/demo.sh" "${CMAKE_BINARY_DIR}" "${GATUN_TEST_TEMP}/demo" curv_medium_f32
+  LABELS "examples")
+
+# ---------------------------------------------------------------- benchmark
+# Run by hand: Testing/Benchmarks/run_benchmark.sh BUILD_DIR (or build/bin/gatun_benchmark).
+# ctest runs only a smoke run on two small meshes (label benchmark-smoke); the full benchmark is a
+# ctest test only with -DGATUN_BENCHMARK_TEST=ON (label benchmark), never in the default run.
+add_executable(gatun_benchmark Benchmarks/GatunBenchmark.cxx)
+target_link_libraries(gatun_benchmark PRIVATE gatunTestDriverSupport gatun_core)
+target_compile_definitions(gatun_benchmark PRIVATE
+  GATUN_DEFAULT_COMBUSTOR_DIR="${GATUN_COMBUSTOR_DIR}")
+gatun_add_test(gatun.benchmark.smoke
+  COMMAND $<TARGET_FILE:gatun_benchmark> --quick --temp "${GATUN_TEST_TEMP}/benchmark"
+  LABELS "benchmark-smoke")
+option(GATUN_BENCHMARK_TEST "Register the full benchmark as a ctest test (label benchmark)" OFF)
+if(GATUN_BENCHMARK_TEST)
+  gatun_add_test(gatun.benchmark
+    COMMAND $<TARGET_FILE:gatun_benchmark> --combustor "${GATUN_COMBUSTOR_DIR}"
+      --mesh tetgen_holed_bench --mesh curv_large_f32 --temp "${GATUN_TEST_TEMP}/benchmark"
+    LABELS "benchmark" TIMEOUT 1800)
+endif()
