@@ -29,6 +29,7 @@ add_library(gatun_core STATIC
   src/render/Camera.cpp
   src/render/TransferFunction.cpp
   src/render/Optics.cpp
+  src/render/StreamingRayCaster.cpp
 )
 add_library(Gatun::core ALIAS gatun_core)
 target_include_directories(gatun_core PUBLIC

@@ -471,6 +471,10 @@ double TetStream::pointValue(size_t which, uint32_t v, uint32_t c) const {
   const auto& a = P->PointArrays[which];
   return a.value(P->storageIndex(a, v), c);
 }
+uint32_t TetStream::pointComponents(size_t which) const { return P->PointArrays[which].components(); }
+uint32_t TetStream::cellComponents(size_t which) const {
+  return P->M.cellArrays[size_t(P->CellArrayIds[which])].components;
+}
 double TetStream::cellValue(size_t which, uint32_t c) const {
   return P->CellArrays[which].value(P->Emitted ? P->Emitted - 1 : 0, c);
 }

@@ -82,6 +82,7 @@ struct RenderCounters {
   uint64_t tetsDecoded = 0, tetsTouched = 0, tetsSkipped = 0, tetsForced = 0;
   uint64_t peakLiveTets = 0, peakLiveFaces = 0, peakRaysInFlight = 0, peakBytes = 0;
   uint64_t segments = 0, pieces = 0;
+  uint64_t raysDropped = 0; // subsegments that could not be continued (must be 0; tested)
   double firstPartialSeconds = 0, totalSeconds = 0;
 };
 

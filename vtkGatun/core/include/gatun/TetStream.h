@@ -65,6 +65,8 @@ public:
   void position(uint32_t v, double xyz[3]) const;
   /// Value of selected point array `which` (index into StreamOptions::pointArrays), component c.
   double pointValue(size_t which, uint32_t v, uint32_t c = 0) const;
+  uint32_t pointComponents(size_t which) const;
+  uint32_t cellComponents(size_t which) const;
   /// Value of selected cell array `which` for the tetrahedron last returned by next().
   double cellValue(size_t which, uint32_t c = 0) const;
 

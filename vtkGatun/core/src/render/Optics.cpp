@@ -38,7 +38,7 @@ double dawson(double x) {
   return 0.5641895835477563 * std::copysign(std::exp(-xp * xp), x) * sum; // 1/sqrt(pi)
 }
 
-/// int_0^1 u^k e^{-b u} du for k = 0..K.
+/// int_0^1 u^k e^{-b u} du for k = 0..K (K <= 10).
 void moments(double b, int K, double* m) {
   if (b > double(K) + 1.0) {
     const double eb = std::exp(-b);
@@ -46,15 +46,14 @@ void moments(double b, int K, double* m) {
     for (int k = 1; k <= K; ++k) m[k] = (k * m[k - 1] - eb) / b; // stable for b > k
     return;
   }
-  for (int k = 0; k <= K; ++k) { // power series
-    double term = 1, sum = 0;
-    for (int n = 0; n < 60; ++n) {
-      double add = term / (k + n + 1);
-      sum += add;
-      if (std::abs(add) < 1e-17 * std::abs(sum)) break;
-      term *= -b / (n + 1);
-    }
-    m[k] = sum;
+  // Power series sum_n (-b)^n / n! / (k + n + 1), all k at once (b <= 11: no overflow, and the
+  // alternating terms lose at most ~5 digits of 16 at b = 11).
+  for (int k = 0; k <= K; ++k) m[k] = 0;
+  double term = 1;
+  for (int n = 0; n < 80; ++n) {
+    for (int k = 0; k <= K; ++k) m[k] += term / (k + n + 1);
+    term *= -b / (n + 1);
+    if (std::abs(term) < 1e-18) break;
   }
 }
 
@@ -64,11 +63,17 @@ double meanTransmittance(double D, double E) {
   // Psi = int_0^1 exp(-(D u + a u^2)) du with a = (E - D) / 2.
   const double a = 0.5 * (E - D);
   if (std::abs(a) < 0.05) {
-    // exp(-a u^2) = 1 - a u^2 + a^2 u^4 / 2 - a^3 u^6 / 6 + a^4 u^8 / 24 - a^5 u^10 / 120
+    // exp(-a u^2) = sum_n (-a)^n u^(2n) / n!, with only as many terms as |a| needs for 1e-13.
+    const double aa = std::abs(a);
+    const int terms = aa < 1e-13 ? 0 : aa < 1e-6 ? 2 : aa < 1e-3 ? 3 : aa < 1e-2 ? 4 : 5;
     double m[11];
-    moments(D, 10, m);
-    return m[0] - a * m[2] + a * a / 2 * m[4] - a * a * a / 6 * m[6] + a * a * a * a / 24 * m[8] -
-           a * a * a * a * a / 120 * m[10];
+    moments(D, 2 * terms, m);
+    double sum = m[0], coef = 1;
+    for (int n = 1; n <= terms; ++n) {
+      coef *= -a / n;
+      sum += coef * m[2 * n];
+    }
+    return sum;
   }
   const double zeta = std::exp(-0.5 * (D + E));
   if (a > 0) {

@@ -1,0 +1,707 @@
+#include "StreamingRayCaster.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+namespace gatun {
+
+struct Crossing {
+  uint32_t pixel;
+  uint32_t face;
+  double t, s;
+};
+
+namespace {
+// Pixel centres are displaced by this fraction of a pixel so that rays of axis-aligned views do
+// not run exactly through vertices and along edges (Plucker.h resolves what remains exact).
+constexpr double kJitterX = 0.7071067811865476e-6, kJitterY = 0.5773502691896258e-6;
+
+void normalize(double v[3]) {
+  double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (n > 0) for (int k = 0; k < 3; ++k) v[k] /= n;
+}
+void cross(const double a[3], const double b[3], double c[3]) {
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// Faces of tetrahedron (0,1,2,3) with the orientation induced by its vertex order: face k omits k.
+const int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+
+/// Radix-3 classification table: index sum_k 3^k (sign_k + 1) of the projected-area signs of the
+/// four faces -> the faces in each group. The groups are the two "sides" of the projection (the
+/// paper's Figure 7 shapes: a 1+3 split, a 2+2 split, or degenerate ones with edge-on faces).
+struct ReadinessTable {
+  uint8_t plus[81], minus[81];
+  ReadinessTable() {
+    for (int i = 0; i < 81; ++i) {
+      int x = i;
+      plus[i] = minus[i] = 0;
+      for (int k = 0; k < 4; ++k, x /= 3) {
+        if (x % 3 == 2) plus[i] |= uint8_t(1 << k);
+        if (x % 3 == 0) minus[i] |= uint8_t(1 << k);
+      }
+    }
+  }
+};
+const ReadinessTable kReadiness;
+} // namespace
+
+StreamingRayCaster::StreamingRayCaster(TetStream& stream, const ScalarSelection& scalar, const Camera& camera,
+                                       const TransferFunction& tf, const RenderOptions& options)
+    : Stream(stream), Scalar(scalar), Cam(camera), Tf(tf), Opt(options) {
+  for (int k = 0; k < 3; ++k) F[k] = Cam.focalPoint[k] - Cam.position[k];
+  normalize(F);
+  cross(F, Cam.viewUp, R);
+  normalize(R);
+  cross(R, F, U);
+  TanHalf = std::tan(0.5 * Cam.viewAngle * M_PI / 180.0);
+  Aspect = double(Cam.width) / double(Cam.height);
+  Step = Opt.sampleDistance > 0 ? Opt.sampleDistance : Tf.unitDistance / 4;
+}
+
+RayLine StreamingRayCaster::lineOf(uint32_t pixel) const {
+  const int i = int(pixel % uint32_t(Cam.width)), j = int(pixel / uint32_t(Cam.width));
+  const double x = 2.0 * (i + 0.5 + kJitterX) / Cam.width - 1.0, y = 2.0 * (j + 0.5 + kJitterY) / Cam.height - 1.0;
+  RayLine l;
+  if (Cam.parallel) {
+    const double h = Cam.parallelScale;
+    for (int k = 0; k < 3; ++k) {
+      l.d[k] = F[k];
+      l.o[k] = Cam.position[k] + R[k] * x * h * Aspect + U[k] * y * h + F[k] * Cam.nearClip;
+    }
+    return l;
+  }
+  double d[3];
+  for (int k = 0; k < 3; ++k) d[k] = F[k] + R[k] * x * TanHalf * Aspect + U[k] * y * TanHalf;
+  const double len = std::sqrt(dot(d, d));
+  for (int k = 0; k < 3; ++k) {
+    l.d[k] = d[k] / len;
+    l.o[k] = Cam.position[k] + d[k] * Cam.nearClip;
+  }
+  return l;
+}
+
+double StreamingRayCaster::scalarOf(uint32_t v) const {
+  if (Scalar.component >= 0) return Stream.pointValue(Scalar.which, v, uint32_t(Scalar.component));
+  double m = 0;
+  for (uint32_t c = 0; c < Stream.pointComponents(Scalar.which); ++c) {
+    const double x = Stream.pointValue(Scalar.which, v, c);
+    m += x * x;
+  }
+  return std::sqrt(m);
+}
+
+Rgba StreamingRayCaster::integrate(double s0, double s1, double t0, double t1) const {
+  if (Opt.integrator == Integrator::Sampled) return integrateSampled(Tf, s0, s1, t0, t1, Step);
+  return integrateExact(Tf, s0, s1, t1 - t0);
+}
+
+// ---- boundary projection ------------------------------------------------------------------
+
+void StreamingRayCaster::addBoundaryCrossings(uint32_t face, std::vector<Crossing>& out) const {
+  const LiveFace& f = Faces[face];
+  double p[3][3], sv[3];
+  for (int k = 0; k < 3; ++k) {
+    Stream.position(f.v[k], p[k]);
+    sv[k] = scalarOf(f.v[k]);
+  }
+  // Screen bounding box of the part in front of the near plane (perspective) or of all (parallel).
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  auto addScreen = [&](const double q[3]) {
+    double rel[3] = {q[0] - Cam.position[0], q[1] - Cam.position[1], q[2] - Cam.position[2]};
+    double depth = dot(rel, F), x, y;
+    if (Cam.parallel) {
+      x = dot(rel, R) / (Cam.parallelScale * Aspect);
+      y = dot(rel, U) / Cam.parallelScale;
+    } else {
+      x = dot(rel, R) / (depth * TanHalf * Aspect);
+      y = dot(rel, U) / (depth * TanHalf);
+    }
+    xmin = std::min(xmin, (x + 1) * 0.5 * Cam.width);
+    xmax = std::max(xmax, (x + 1) * 0.5 * Cam.width);
+    ymin = std::min(ymin, (y + 1) * 0.5 * Cam.height);
+    ymax = std::max(ymax, (y + 1) * 0.5 * Cam.height);
+  };
+  if (Cam.parallel) {
+    for (auto& q : p) addScreen(q);
+  } else {
+    // Clip the triangle against the near plane: only crossings in front of the ray origins count.
+    double depth[3];
+    for (int k = 0; k < 3; ++k) {
+      double rel[3] = {p[k][0] - Cam.position[0], p[k][1] - Cam.position[1], p[k][2] - Cam.position[2]};
+      depth[k] = dot(rel, F) - Cam.nearClip * 0.999;
+    }
+    int in = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int n = (k + 1) % 3;
+      if (depth[k] > 0) { addScreen(p[k]); ++in; }
+      if ((depth[k] > 0) != (depth[n] > 0)) {
+        double w = depth[k] / (depth[k] - depth[n]), q[3];
+        for (int c = 0; c < 3; ++c) q[c] = p[k][c] + w * (p[n][c] - p[k][c]);
+        addScreen(q);
+      }
+    }
+    if (!in) return;
+  }
+  const int i0 = std::max(0, int(std::ceil(xmin - 0.5)) - 1), i1 = std::min(Cam.width - 1, int(std::floor(xmax - 0.5)) + 1);
+  const int j0 = std::max(0, int(std::ceil(ymin - 0.5)) - 1), j1 = std::min(Cam.height - 1, int(std::floor(ymax - 0.5)) + 1);
+  const double* pp[3] = {p[0], p[1], p[2]};
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const uint32_t pixel = uint32_t(j) * uint32_t(Cam.width) + uint32_t(i);
+      RayLine l = lineOf(pixel);
+      double w[3];
+      if (!crossTriangle(l, f.v, pp, w)) continue;
+      double hit[3];
+      for (int c = 0; c < 3; ++c) hit[c] = w[0] * p[0][c] + w[1] * p[1][c] + w[2] * p[2][c] - l.o[c];
+      const double t = dot(hit, l.d);
+      if (t < 0) continue;
+      out.push_back({pixel, face, t, w[0] * sv[0] + w[1] * sv[1] + w[2] * sv[2]});
+    }
+}
+
+void StreamingRayCaster::projectBoundary() {
+  const auto& b = Stream.boundaryFaces();
+  const uint32_t nb = uint32_t(b.size() / 3);
+  Faces.reserve(nb);
+  for (uint32_t i = 0; i < nb; ++i) newFace(&b[3 * i], true);
+  std::vector<Crossing> crossings;
+  for (uint32_t i = 0; i < nb; ++i) addBoundaryCrossings(i, crossings);
+  buildSegments(crossings);
+}
+
+// Crossings sorted along each ray alternate in / out (the boundary is closed); an odd count
+// means the ray starts inside (camera in the mesh or near plane cutting it): the first segment
+// then has only its back subsegment, which walks back to the near plane.
+void StreamingRayCaster::buildSegments(std::vector<Crossing>& cr) {
+  std::sort(cr.begin(), cr.end(), [](const Crossing& a, const Crossing& b) {
+    return a.pixel != b.pixel ? a.pixel < b.pixel : a.t < b.t;
+  });
+  const uint32_t npix = uint32_t(Cam.width) * uint32_t(Cam.height);
+  auto addRay = [&](uint32_t seg, const Crossing& c, int8_t dir) {
+    SubRay r;
+    r.segment = seg;
+    r.t = c.t;
+    r.s = c.s;
+    r.dir = dir;
+    r.face = c.face;
+    Rays.push_back(r);
+    ++Segments[seg].open;
+    uint32_t id = uint32_t(Rays.size() - 1);
+    Rays[id].next = Faces[c.face].rays;
+    Faces[c.face].rays = id;
+    return id;
+  };
+  for (size_t i = 0; i < cr.size();) {
+    size_t j = i;
+    while (j < cr.size() && cr[j].pixel == cr[i].pixel) ++j;
+    const uint32_t pixel = cr[i].pixel;
+    const double lim = Limit[pixel];
+    size_t k = i;
+    if ((j - i) % 2 == 1) { // starts inside
+      Segments.push_back({pixel, {}, {}, 0});
+      addRay(uint32_t(Segments.size() - 1), cr[k], -1);
+      ++k;
+    }
+    for (; k + 1 < j; k += 2) {
+      if (cr[k].t >= lim) break;
+      Segments.push_back({pixel, {}, {}, 0});
+      const uint32_t seg = uint32_t(Segments.size() - 1);
+      uint32_t f = addRay(seg, cr[k], 1);
+      if (cr[k + 1].t <= lim) { // the far end is visible: walk from both ends
+        uint32_t b = addRay(seg, cr[k + 1], -1);
+        Rays[f].partner = b;
+        Rays[b].partner = f;
+      }
+    }
+    i = j;
+  }
+  // first[p]: index of pixel p's first segment; a pixel's segments end where the next one's begin.
+  std::vector<uint32_t> first(npix + 1, uint32_t(Segments.size()));
+  for (uint32_t s = uint32_t(Segments.size()); s-- > 0;) first[Segments[s].pixel] = s;
+  for (uint32_t p = npix; p-- > 0;)
+    if (first[p] == Segments.size() || (p + 1 <= npix && first[p] > first[p + 1])) first[p] = first[p + 1];
+  PixelSegments.swap(first);
+  RaysInFlight = Rays.size();
+  C.segments = Segments.size();
+  C.peakRaysInFlight = RaysInFlight;
+}
+
+// ---- faces and tetrahedra -----------------------------------------------------------------
+
+uint32_t StreamingRayCaster::newFace(const uint32_t v[3], bool boundary) {
+  uint32_t id;
+  if (!FreeFaces.empty()) {
+    id = FreeFaces.back();
+    FreeFaces.pop_back();
+  } else {
+    id = uint32_t(Faces.size());
+    Faces.emplace_back();
+  }
+  LiveFace& f = Faces[id];
+  f = LiveFace{};
+  f.v[0] = v[0]; f.v[1] = v[1]; f.v[2] = v[2];
+  std::sort(f.v, f.v + 3);
+  f.boundary = boundary;
+  C.peakLiveFaces = std::max<uint64_t>(C.peakLiveFaces, ++LiveFaceCount);
+  return id;
+}
+
+void StreamingRayCaster::freeFace(uint32_t id) {
+  LiveFace& f = Faces[id];
+  for (uint32_t r = f.rays; r != kNone;) { // nobody can take these any more
+    uint32_t n = Rays[r].next;
+    if (!Rays[r].done) {
+      ++Dropped;
+      finishRay(r);
+    }
+    r = n;
+  }
+  f.rays = kNone;
+  FreeFaces.push_back(id);
+  --LiveFaceCount;
+}
+
+uint32_t StreamingRayCaster::hookFace(uint32_t tet, int k, const StreamTet& st) {
+  uint32_t v[3], n = 0;
+  for (int j = 0; j < 4; ++j)
+    if (j != k) v[n++] = st.v[j];
+  std::sort(v, v + 3);
+  const FaceKey key{v[0], v[1], v[2]};
+  uint32_t id = kNone;
+  switch (st.face[k].kind) {
+    case FaceKind::Boundary:
+      id = uint32_t(st.face[k].id);
+      break;
+    case FaceKind::Earlier: {
+      auto it = Pending.find(key);
+      if (it != Pending.end()) {
+        id = it->second;
+        Pending.erase(it);
+      }
+      break;
+    }
+    case FaceKind::Later:
+      id = newFace(v, false);
+      Pending[key] = id;
+      break;
+    case FaceKind::None: break;
+  }
+  if (id == kNone) id = newFace(v, false); // raw tetrahedra: an isolated face
+  LiveFace& f = Faces[id];
+  (f.tet[0] == kNone ? f.tet[0] : f.tet[1]) = tet;
+  return id;
+}
+
+void StreamingRayCaster::classify(LiveTet& t) const {
+  int index = 0, pow3 = 1;
+  for (int k = 0; k < 4; ++k, pow3 *= 3) {
+    const double* a = t.p[kFace[k][0]];
+    const double* b = t.p[kFace[k][1]];
+    const double* c = t.p[kFace[k][2]];
+    double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]}, n[3];
+    cross(e1, e2, n);
+    double view[3];
+    if (Cam.parallel) {
+      for (int q = 0; q < 3; ++q) view[q] = F[q];
+    } else {
+      for (int q = 0; q < 3; ++q) view[q] = a[q] - Cam.position[q];
+    }
+    const double sgn = dot(n, view);
+    index += pow3 * (sgn > 0 ? 2 : sgn < 0 ? 0 : 1);
+  }
+  t.groupPlus = kReadiness.plus[index];
+  t.groupMinus = kReadiness.minus[index];
+}
+
+bool StreamingRayCaster::ready(const LiveTet& t) const {
+  uint8_t processed = 0;
+  for (int k = 0; k < 4; ++k)
+    if (Faces[t.face[k]].processed()) processed |= uint8_t(1 << k);
+  return (t.groupPlus & ~processed) == 0 || (t.groupMinus & ~processed) == 0;
+}
+
+// True when no pixel ray can cross the tetrahedron: its screen box holds no pixel centre, or the
+// few centres it holds miss every face.
+bool StreamingRayCaster::reachesNoPixel(const LiveTet& t) const {
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (const auto& q : t.p) {
+    double rel[3] = {q[0] - Cam.position[0], q[1] - Cam.position[1], q[2] - Cam.position[2]};
+    double depth = dot(rel, F), x, y;
+    if (Cam.parallel) {
+      x = dot(rel, R) / (Cam.parallelScale * Aspect);
+      y = dot(rel, U) / Cam.parallelScale;
+    } else {
+      if (depth <= Cam.nearClip) return false; // straddles the near plane: no cheap answer
+      x = dot(rel, R) / (depth * TanHalf * Aspect);
+      y = dot(rel, U) / (depth * TanHalf);
+    }
+    xmin = std::min(xmin, (x + 1) * 0.5 * Cam.width);
+    xmax = std::max(xmax, (x + 1) * 0.5 * Cam.width);
+    ymin = std::min(ymin, (y + 1) * 0.5 * Cam.height);
+    ymax = std::max(ymax, (y + 1) * 0.5 * Cam.height);
+  }
+  // Pixel centres (with jitter) inside the closed box, with a margin for rounding.
+  const double m = 1e-6;
+  const int i0 = std::max(0, int(std::ceil(xmin - 0.5 - m))), i1 = std::min(Cam.width - 1, int(std::floor(xmax - 0.5 + m)));
+  const int j0 = std::max(0, int(std::ceil(ymin - 0.5 - m))), j1 = std::min(Cam.height - 1, int(std::floor(ymax - 0.5 + m)));
+  if (i0 > i1 || j0 > j1) return true;
+  if ((i1 - i0 + 1) * (j1 - j0 + 1) > 8) return false;
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      RayLine l = lineOf(uint32_t(j) * uint32_t(Cam.width) + uint32_t(i));
+      for (int k = 0; k < 4; ++k) {
+        uint32_t id[3] = {t.v[kFace[k][0]], t.v[kFace[k][1]], t.v[kFace[k][2]]};
+        const double* p[3] = {t.p[kFace[k][0]], t.p[kFace[k][1]], t.p[kFace[k][2]]};
+        double w[3];
+        if (crossTriangle(l, id, p, w)) return false;
+      }
+    }
+  return true;
+}
+
+uint32_t StreamingRayCaster::admit(const StreamTet& st) {
+  uint32_t id;
+  if (!FreeTets.empty()) {
+    id = FreeTets.back();
+    FreeTets.pop_back();
+  } else {
+    id = uint32_t(Tets.size());
+    Tets.emplace_back();
+  }
+  C.peakLiveTets = std::max<uint64_t>(C.peakLiveTets, ++LiveTetCount);
+  LiveTet& t = Tets[id];
+  t = LiveTet{};
+  t.alive = true;
+  bool raw = false;
+  for (int k = 0; k < 4; ++k) {
+    t.v[k] = st.v[k];
+    Stream.position(st.v[k], t.p[k]);
+    t.s[k] = Scalar.cellData ? Stream.cellValue(Scalar.which, uint32_t(std::max(0, Scalar.component))) : scalarOf(st.v[k]);
+    raw |= st.face[k].kind == FaceKind::None;
+  }
+  for (int k = 0; k < 4; ++k) Tets[id].face[k] = hookFace(id, k, st);
+  classify(Tets[id]);
+  if (raw || reachesNoPixel(Tets[id])) {
+    ++C.tetsSkipped;
+    for (int k = 0; k < 4; ++k) finishSide(Tets[id].face[k], id);
+    freeTet(id);
+    return kNone;
+  }
+  if (ready(Tets[id])) {
+    Tets[id].queued = true;
+    Queue.push_back(id);
+  } else {
+    wait(id);
+  }
+  return id;
+}
+
+void StreamingRayCaster::wait(uint32_t id) {
+  for (int k = 0; k < 4; ++k) {
+    LiveFace& f = Faces[Tets[id].face[k]];
+    if (f.processed()) continue;
+    if (f.waiting[0] == kNone) f.waiting[0] = id;
+    else if (f.waiting[1] == kNone && f.waiting[0] != id) f.waiting[1] = id;
+  }
+}
+
+void StreamingRayCaster::freeTet(uint32_t id) {
+  for (int k = 0; k < 4; ++k) {
+    uint32_t fid = Tets[id].face[k];
+    if (fid == kNone) continue;
+    LiveFace& f = Faces[fid];
+    for (auto& w : f.waiting) if (w == id) w = kNone;
+  }
+  Tets[id].alive = false;
+  FreeTets.push_back(id);
+  --LiveTetCount;
+}
+
+/// Tetrahedron `tet` is done with `face`: the face is now processed; when both sides (or the one
+/// side of a boundary face) are done it is freed, else the tetrahedron waiting on it is re-checked.
+void StreamingRayCaster::finishSide(uint32_t fid, uint32_t tet) {
+  LiveFace& f = Faces[fid];
+  ++f.sidesDone;
+  for (auto& s : f.tet) if (s == tet && !Tets[tet].resident) s = kNone;
+  const bool bothDone = f.boundary ? f.sidesDone >= 1 : f.sidesDone >= 2;
+  if (bothDone) {
+    freeFace(fid);
+    return;
+  }
+  for (uint32_t w : f.waiting) {
+    if (w == kNone || w == tet || !Tets[w].alive || Tets[w].queued) continue;
+    if (ready(Tets[w])) {
+      Tets[w].queued = true;
+      Queue.push_back(w);
+    }
+  }
+}
+
+// ---- rays ---------------------------------------------------------------------------------
+
+void StreamingRayCaster::finishRay(uint32_t r) {
+  SubRay& ray = Rays[r];
+  if (ray.done) return;
+  ray.done = true;
+  --RaysInFlight;
+  Segment& seg = Segments[ray.segment];
+  (ray.dir > 0 ? seg.front : seg.back) = ray.acc;
+  --seg.open;
+  if (!FirstDone) {
+    FirstDone = true;
+    C.firstPartialSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - Start).count();
+  }
+}
+
+bool StreamingRayCaster::exitFace(const LiveTet& t, const RayLine& line, uint32_t entryFace, int dir, int& best,
+                                  double bw[3]) const {
+  // The six edge sides once; each face reads three of them (side(i, j) = -side(j, i)).
+  double e[4][4];
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      e[i][j] = side(line, t.v[i], t.p[i], t.v[j], t.p[j]);
+      e[j][i] = -e[i][j];
+    }
+  best = -1;
+  double bestT = 0;
+  for (int k = 0; k < 4; ++k) {
+    if (t.face[k] == entryFace) continue;
+    const int a = kFace[k][0], b = kFace[k][1], c = kFace[k][2];
+    const double sab = e[a][b], sbc = e[b][c], sca = e[c][a];
+    if (!((sab > 0 && sbc > 0 && sca > 0) || (sab < 0 && sbc < 0 && sca < 0))) continue;
+    const double sum = sab + sbc + sca;
+    const double w[3] = {sbc / sum, sca / sum, sab / sum};
+    double rel[3];
+    for (int q = 0; q < 3; ++q) rel[q] = w[0] * t.p[a][q] + w[1] * t.p[b][q] + w[2] * t.p[c][q] - line.o[q];
+    const double tk = dot(rel, line.d);
+    // With consistent sides there is exactly one; otherwise the nearest in the walking direction.
+    if (best < 0 || (dir > 0 ? tk < bestT : tk > bestT)) {
+      best = k;
+      bestT = tk;
+      bw[0] = w[0]; bw[1] = w[1]; bw[2] = w[2];
+    }
+  }
+  return best >= 0;
+}
+
+void StreamingRayCaster::advance(uint32_t r, uint32_t tid) {
+  SubRay& ray = Rays[r];
+  const LiveTet& t = Tets[tid];
+  const uint32_t pixel = Segments[ray.segment].pixel;
+  const RayLine line = lineOf(pixel);
+  int k;
+  double w[3];
+  if (!exitFace(t, line, ray.face, ray.dir, k, w)) {
+    ++Dropped;
+    finishRay(r);
+    return;
+  }
+  const int* fv = kFace[k];
+  double hit[3], sx = 0;
+  for (int q = 0; q < 3; ++q)
+    hit[q] = w[0] * t.p[fv[0]][q] + w[1] * t.p[fv[1]][q] + w[2] * t.p[fv[2]][q] - line.o[q];
+  for (int c = 0; c < 3; ++c) sx += w[c] * t.s[fv[c]];
+  double tx = dot(hit, line.d);
+  ++C.pieces;
+  const double lim = Limit[pixel];
+  if (ray.dir > 0) {
+    tx = std::max(tx, ray.t);
+    if (tx >= lim) { // ends at the far plane or opaque geometry
+      const double sl = tx > ray.t ? ray.s + (sx - ray.s) * (lim - ray.t) / (tx - ray.t) : ray.s;
+      ray.acc.over(integrate(ray.s, sl, ray.t, lim));
+      finishRay(r);
+      return;
+    }
+    ray.acc.over(integrate(ray.s, sx, ray.t, tx));
+  } else {
+    tx = std::min(tx, ray.t);
+    const double a = std::max(tx, 0.0), b = std::min(ray.t, double(lim));
+    if (b > a) {
+      auto at = [&](double u) { return ray.t > tx ? sx + (ray.s - sx) * (u - tx) / (ray.t - tx) : ray.s; };
+      ray.acc.under(integrate(at(a), at(b), a, b));
+    }
+    if (tx <= 0) { // reached the near plane
+      finishRay(r);
+      return;
+    }
+  }
+  ray.t = tx;
+  ray.s = sx;
+  const uint32_t exit = t.face[k];
+  if (Faces[exit].boundary) {
+    finishRay(r); // left the mesh: a segment end with no partner (clipped far end)
+    return;
+  }
+  attach(r, exit);
+}
+
+void StreamingRayCaster::meet(uint32_t fr, uint32_t br, uint32_t) {
+  SubRay& f = Rays[fr];
+  SubRay& b = Rays[br];
+  if (b.t > f.t) f.acc.over(integrate(f.s, b.s, f.t, b.t));
+  ++C.pieces;
+  finishRay(fr);
+  finishRay(br);
+}
+
+void StreamingRayCaster::attach(uint32_t r, uint32_t fid) {
+  LiveFace& f = Faces[fid];
+  if (f.sidesDone > 0) {
+    // The far side is already processed: legal only for a resident tetrahedron while draining.
+    uint32_t far = kNone;
+    for (uint32_t s : f.tet)
+      if (s != kNone && Tets[s].alive && Tets[s].resident) far = s;
+    if (far != kNone) {
+      Rays[r].face = fid;
+      Walk.push_back({r, far});
+      return;
+    }
+    ++Dropped;
+    finishRay(r);
+    return;
+  }
+  Rays[r].face = fid;
+  Rays[r].next = f.rays;
+  f.rays = r;
+}
+
+void StreamingRayCaster::process(uint32_t tid) {
+  LiveTet& t = Tets[tid];
+  ++Stamp;
+  std::vector<uint32_t>& taken = Taken; // reused: a few rays per tetrahedron
+  taken.clear();
+  for (int k = 0; k < 4; ++k) {
+    LiveFace& f = Faces[t.face[k]];
+    for (uint32_t r = f.rays; r != kNone; r = Rays[r].next) {
+      taken.push_back(r);
+      Rays[r].stamp = Stamp;
+    }
+    f.rays = kNone;
+  }
+  if (!taken.empty()) ++C.tetsTouched;
+  for (uint32_t r : taken) {
+    if (Rays[r].done) continue;
+    const uint32_t p = Rays[r].partner;
+    if (p != kNone && Rays[p].stamp == Stamp && !Rays[p].done) {
+      Rays[r].dir > 0 ? meet(r, p, tid) : meet(p, r, tid);
+      continue;
+    }
+    advance(r, tid);
+  }
+  for (size_t i = 0; i < Walk.size(); ++i) { // draining: continue through resident tetrahedra
+    auto [r, far] = Walk[i];
+    if (!Rays[r].done) advance(r, far);
+  }
+  Walk.clear();
+}
+
+void StreamingRayCaster::drainQueue() {
+  while (!Queue.empty()) {
+    uint32_t id = Queue.back();
+    Queue.pop_back();
+    process(id);
+    LiveTet& t = Tets[id];
+    t.queued = false;
+    for (int k = 0; k < 4; ++k) finishSide(Tets[id].face[k], id);
+    if (!Tets[id].resident) freeTet(id);
+  }
+}
+
+/// The stream is exhausted but some tetrahedra never became ready (a visibility cycle, or
+/// rounding in a degenerate configuration). Process them anyway, but keep them resident, so
+/// rays reaching them later still walk through them.
+void StreamingRayCaster::forceRemaining() {
+  Draining = true;
+  for (uint32_t id = 0; id < Tets.size(); ++id) {
+    if (!Tets[id].alive || Tets[id].resident) continue;
+    ++C.tetsForced;
+    Tets[id].resident = true;
+    Tets[id].queued = true;
+    Queue.push_back(id);
+    drainQueue();
+  }
+}
+
+// ---- output -------------------------------------------------------------------------------
+
+void StreamingRayCaster::compose(Image& image) const {
+  image.width = Cam.width;
+  image.height = Cam.height;
+  image.rgba.assign(size_t(Cam.width) * Cam.height * 4, 0.f);
+  for (uint32_t p = 0; p + 1 < PixelSegments.size(); ++p) {
+    Rgba px;
+    for (uint32_t s = PixelSegments[p]; s < PixelSegments[p + 1]; ++s) {
+      Rgba seg = Segments[s].front;
+      seg.over(Segments[s].back);
+      px.over(seg);
+    }
+    float* o = &image.rgba[size_t(p) * 4];
+    o[0] = float(px.r); o[1] = float(px.g); o[2] = float(px.b); o[3] = float(px.a);
+  }
+}
+
+void StreamingRayCaster::sample() {
+  uint64_t bytes = Rays.capacity() * sizeof(SubRay) + Segments.capacity() * sizeof(Segment) +
+                   Faces.capacity() * sizeof(LiveFace) + Tets.capacity() * sizeof(LiveTet) +
+                   Pending.size() * (sizeof(FaceKey) + sizeof(uint32_t) + 16) + Stream.workingSetBytes();
+  C.peakBytes = std::max(C.peakBytes, bytes);
+  C.peakRaysInFlight = std::max(C.peakRaysInFlight, RaysInFlight);
+}
+
+Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
+  Start = std::chrono::steady_clock::now();
+  if (Cam.width <= 0 || Cam.height <= 0 || Cam.width > 16384 || Cam.height > 16384)
+    return {StatusCode::InvalidArgument, "image size must be between 1 and 16384 pixels per side"};
+  if (Tf.colorX.size() != Tf.colorRGB.size() || Tf.opacityX.size() != Tf.opacity.size() || !(Tf.unitDistance > 0))
+    return {StatusCode::InvalidArgument, "invalid transfer function"};
+  const size_t npix = size_t(Cam.width) * Cam.height;
+  Limit.assign(npix, 0.f);
+  for (uint32_t p = 0; p < npix; ++p) {
+    Ray r = rayForPixel(Cam, int(p % uint32_t(Cam.width)), int(p / uint32_t(Cam.width)));
+    Limit[p] = float(r.tMax);
+    if (Opt.depthLimit.size() == npix) Limit[p] = std::min(Limit[p], Opt.depthLimit[p]);
+  }
+  projectBoundary();
+  const uint64_t total = Stream.info().tets;
+  StreamTet st;
+  while (Stream.next(st)) {
+    ++C.tetsDecoded;
+    admit(st);
+    drainQueue();
+    if ((C.tetsDecoded & 4095) == 0) {
+      sample();
+      if (Opt.progress && !Opt.progress(total ? double(C.tetsDecoded) / double(total) : 1.0)) break;
+    }
+  }
+  if (!Stream.status()) return Stream.status();
+  sample();
+  forceRemaining();
+  for (uint32_t f = 0; f < Faces.size(); ++f) // rays still attached now have nowhere to go
+    for (uint32_t r = Faces[f].rays; r != kNone; r = Rays[r].next)
+      if (!Rays[r].done) {
+        ++Dropped;
+        finishRay(r);
+      }
+  compose(image);
+  C.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - Start).count();
+  counters = C;
+  counters.raysDropped = Dropped;
+  return Status::ok();
+}
+
+Status renderStream(TetStream& stream, const ScalarSelection& scalar, const Camera& camera,
+                    const TransferFunction& tf, const RenderOptions& options, Image& image, RenderCounters* counters) {
+  StreamingRayCaster caster(stream, scalar, camera, tf, options);
+  RenderCounters c;
+  Status s = caster.run(image, c);
+  if (counters) *counters = c;
+  return s;
+}
+
+} // namespace gatun

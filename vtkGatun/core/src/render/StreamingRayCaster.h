@@ -1,0 +1,135 @@
+// The object-space ray caster of Section 4: consumes tetrahedra in decode order, keeps only what
+// the rays still need. Traversal lives here; optics in Optics.h; the predicate in Plucker.h.
+#pragma once
+#include "Optics.h"
+#include "Plucker.h"
+#include "gatun/Render.h"
+
+#include <chrono>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace gatun {
+
+constexpr uint32_t kNone = 0xFFFFFFFFu;
+
+/// A subsegment: one end of a segment (a stretch of a ray inside the mesh) walking towards the
+/// other end, front to back (dir +1) or back to front (dir -1).
+struct SubRay {
+  uint32_t segment;
+  uint32_t partner = kNone; // the other subsegment of the segment, if any
+  uint32_t next = kNone;    // next ray attached to the same face
+  uint32_t stamp = 0;       // processing round that took it
+  uint32_t face = kNone;    // face it is attached to
+  double t = 0, s = 0;      // position along the ray and scalar there
+  Rgba acc;                 // front: composited front to back; back: back to front ("under")
+  int8_t dir = 1;
+  bool done = false;
+};
+
+struct Segment {
+  uint32_t pixel;
+  Rgba front, back;
+  uint8_t open = 0; // subsegments still walking
+};
+
+/// A face seen by at least one decoded tetrahedron, alive while some side still needs it.
+struct LiveFace {
+  uint32_t v[3];               // sorted vertex ids
+  uint32_t tet[2] = {kNone, kNone};
+  uint32_t waiting[2] = {kNone, kNone};
+  uint32_t rays = kNone;       // head of the attached list
+  uint8_t sidesDone = 0;       // tetrahedra on it that are processed (or skipped)
+  bool boundary = false;
+  bool processed() const { return boundary || sidesDone > 0; }
+};
+
+struct LiveTet {
+  uint32_t v[4];
+  uint32_t face[4];    // face k is opposite v[k]
+  double p[4][3];
+  double s[4];
+  uint8_t groupPlus = 0, groupMinus = 0; // faces by sign of projected area (radix-3 table)
+  bool queued = false, resident = false, alive = false;
+};
+
+struct FaceKey {
+  uint32_t a, b, c;
+  bool operator==(const FaceKey& o) const { return a == o.a && b == o.b && c == o.c; }
+};
+struct FaceKeyHash {
+  size_t operator()(const FaceKey& k) const {
+    uint64_t h = k.a * 0x9E3779B97F4A7C15ull ^ (uint64_t(k.b) << 21) * 0xC2B2AE3D27D4EB4Full ^ uint64_t(k.c) * 0x165667B19E3779F9ull;
+    return size_t(h ^ (h >> 29));
+  }
+};
+
+class StreamingRayCaster {
+public:
+  StreamingRayCaster(TetStream& stream, const ScalarSelection& scalar, const Camera& camera,
+                     const TransferFunction& tf, const RenderOptions& options);
+  Status run(Image& image, RenderCounters& counters);
+
+private:
+  // setup
+  void projectBoundary();
+  void addBoundaryCrossings(uint32_t face, std::vector<struct Crossing>& out) const;
+  void buildSegments(std::vector<struct Crossing>& crossings);
+  // per tetrahedron
+  uint32_t admit(const StreamTet& t);
+  uint32_t hookFace(uint32_t tet, int k, const StreamTet& st);
+  void classify(LiveTet& t) const;
+  bool reachesNoPixel(const LiveTet& t) const;
+  bool ready(const LiveTet& t) const;
+  void wait(uint32_t tet);
+  void process(uint32_t tet);
+  void finishSide(uint32_t face, uint32_t tet);
+  void drainQueue();
+  void forceRemaining();
+  // rays
+  void attach(uint32_t ray, uint32_t face);
+  void advance(uint32_t ray, uint32_t tet);
+  void meet(uint32_t front, uint32_t back, uint32_t tet);
+  void finishRay(uint32_t ray);
+  bool exitFace(const LiveTet& t, const RayLine& line, uint32_t entryFace, int dir, int& k, double w[3]) const;
+  RayLine lineOf(uint32_t pixel) const;
+  double scalarOf(uint32_t v) const;
+  void compose(Image& image) const;
+  void sample();
+  void freeTet(uint32_t tet);
+  void freeFace(uint32_t face);
+  uint32_t newFace(const uint32_t v[3], bool boundary);
+  Rgba integrate(double s0, double s1, double t0, double t1) const;
+  // camera basis for lineOf()
+  double F[3], R[3], U[3], TanHalf = 0, Aspect = 1;
+  std::vector<std::pair<uint32_t, uint32_t>> Walk; // (ray, resident tet) when draining
+  std::vector<uint32_t> Taken;
+
+  TetStream& Stream;
+  ScalarSelection Scalar;
+  Camera Cam;
+  const TransferFunction& Tf;
+  const RenderOptions& Opt;
+  double Step = 0;
+  Ray Base00;
+
+  std::vector<SubRay> Rays;
+  std::vector<Segment> Segments;
+  std::vector<uint32_t> PixelSegments; // per pixel: first segment index; segments contiguous
+  std::vector<float> Limit;            // per pixel ray length (far plane or opaque depth)
+  std::vector<LiveFace> Faces;
+  std::vector<uint32_t> FreeFaces;
+  std::vector<LiveTet> Tets;
+  std::vector<uint32_t> FreeTets;
+  std::vector<uint32_t> Queue;
+  std::unordered_map<FaceKey, uint32_t, FaceKeyHash> Pending; // faces waiting for their other tet
+  uint32_t Stamp = 0;
+  uint64_t LiveTetCount = 0, LiveFaceCount = 0, RaysInFlight = 0, Dropped = 0;
+  bool Draining = false;
+  RenderCounters C;
+  std::chrono::steady_clock::time_point Start;
+  bool FirstDone = false;
+};
+
+} // namespace gatun
