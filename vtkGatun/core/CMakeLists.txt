@@ -35,7 +35,9 @@ add_library(Gatun::core ALIAS gatun_core)
 target_include_directories(gatun_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${GATUN_ZSTD_INCLUDE} ${GATUN_LZMA_INCLUDE})
+find_package(Threads REQUIRED)
 target_link_libraries(gatun_core PRIVATE ${GATUN_ZSTD_LIBRARY} ${GATUN_LZMA_LIBRARY} glm::glm)
+target_link_libraries(gatun_core PUBLIC Threads::Threads)
 target_compile_features(gatun_core PUBLIC cxx_std_17)
 # Predictions are computed in floating point on both sides of the codec; a fused multiply-add in
 # one build and not another would change a prediction and so the decoded bits. Forbid contraction.

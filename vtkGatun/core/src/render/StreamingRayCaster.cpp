@@ -1,6 +1,10 @@
 #include "StreamingRayCaster.h"
 
 #include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -170,8 +174,18 @@ void StreamingRayCaster::projectBoundary() {
   const uint32_t nb = uint32_t(b.size() / 3);
   Faces.reserve(nb);
   for (uint32_t i = 0; i < nb; ++i) newFace(&b[3 * i], true);
-  std::vector<Crossing> crossings;
-  for (uint32_t i = 0; i < nb; ++i) addBoundaryCrossings(i, crossings);
+  // Back-projection splits over the threads (read-only on the stream and the faces).
+  const int nt = std::max(1, std::min(Opt.threads, 8));
+  std::vector<std::vector<Crossing>> parts(static_cast<size_t>(nt));
+  auto work = [&](int part) {
+    for (uint32_t i = uint32_t(part); i < nb; i += uint32_t(nt)) addBoundaryCrossings(i, parts[size_t(part)]);
+  };
+  std::vector<std::thread> pool;
+  for (int part = 1; part < nt; ++part) pool.emplace_back(work, part);
+  work(0);
+  for (auto& th : pool) th.join();
+  std::vector<Crossing> crossings = std::move(parts[0]);
+  for (int part = 1; part < nt; ++part) crossings.insert(crossings.end(), parts[size_t(part)].begin(), parts[size_t(part)].end());
   buildSegments(crossings);
 }
 
@@ -365,7 +379,15 @@ bool StreamingRayCaster::reachesNoPixel(const LiveTet& t) const {
   return true;
 }
 
-uint32_t StreamingRayCaster::admit(const StreamTet& st) {
+void StreamingRayCaster::fill(DecodedTet& d) const {
+  for (int k = 0; k < 4; ++k) {
+    Stream.position(d.st.v[k], d.p[k]);
+    d.s[k] = Scalar.cellData ? Stream.cellValue(Scalar.which, uint32_t(std::max(0, Scalar.component))) : scalarOf(d.st.v[k]);
+  }
+}
+
+uint32_t StreamingRayCaster::admit(const DecodedTet& dt) {
+  const StreamTet& st = dt.st;
   uint32_t id;
   if (!FreeTets.empty()) {
     id = FreeTets.back();
@@ -381,8 +403,8 @@ uint32_t StreamingRayCaster::admit(const StreamTet& st) {
   bool raw = false;
   for (int k = 0; k < 4; ++k) {
     t.v[k] = st.v[k];
-    Stream.position(st.v[k], t.p[k]);
-    t.s[k] = Scalar.cellData ? Stream.cellValue(Scalar.which, uint32_t(std::max(0, Scalar.component))) : scalarOf(st.v[k]);
+    std::memcpy(t.p[k], dt.p[k], sizeof(t.p[k]));
+    t.s[k] = dt.s[k];
     raw |= st.face[k].kind == FaceKind::None;
   }
   for (int k = 0; k < 4; ++k) Tets[id].face[k] = hookFace(id, k, st);
@@ -649,7 +671,7 @@ void StreamingRayCaster::compose(Image& image) const {
 void StreamingRayCaster::sample() {
   uint64_t bytes = Rays.capacity() * sizeof(SubRay) + Segments.capacity() * sizeof(Segment) +
                    Faces.capacity() * sizeof(LiveFace) + Tets.capacity() * sizeof(LiveTet) +
-                   Pending.size() * (sizeof(FaceKey) + sizeof(uint32_t) + 16) + Stream.workingSetBytes();
+                   Pending.size() * (sizeof(FaceKey) + sizeof(uint32_t) + 16) + StreamBytes.load();
   C.peakBytes = std::max(C.peakBytes, bytes);
   C.peakRaysInFlight = std::max(C.peakRaysInFlight, RaysInFlight);
 }
@@ -668,18 +690,10 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
     if (Opt.depthLimit.size() == npix) Limit[p] = std::min(Limit[p], Opt.depthLimit[p]);
   }
   projectBoundary();
-  const uint64_t total = Stream.info().tets;
-  StreamTet st;
-  while (Stream.next(st)) {
-    ++C.tetsDecoded;
-    admit(st);
-    drainQueue();
-    if ((C.tetsDecoded & 4095) == 0) {
-      sample();
-      if (Opt.progress && !Opt.progress(total ? double(C.tetsDecoded) / double(total) : 1.0)) break;
-    }
-  }
+  if (Opt.threads >= 2) runPipelined();
+  else runSerial();
   if (!Stream.status()) return Stream.status();
+  StreamBytes = std::max(StreamBytes.load(), Stream.peakWorkingSetBytes());
   sample();
   forceRemaining();
   for (uint32_t f = 0; f < Faces.size(); ++f) // rays still attached now have nowhere to go
@@ -693,6 +707,97 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
   counters = C;
   counters.raysDropped = Dropped;
   return Status::ok();
+}
+
+bool StreamingRayCaster::consume(const DecodedTet& d) {
+  ++C.tetsDecoded;
+  admit(d);
+  drainQueue();
+  if ((C.tetsDecoded & 4095) == 0) {
+    sample();
+    const uint64_t total = Stream.info().tets;
+    if (Opt.progress && !Opt.progress(total ? double(C.tetsDecoded) / double(total) : 1.0)) {
+      Cancelled = true;
+      return false;
+    }
+  }
+  return true;
+}
+
+void StreamingRayCaster::runSerial() {
+  DecodedTet d;
+  while (Stream.next(d.st)) {
+    fill(d);
+    if ((C.tetsDecoded & 4095) == 0) StreamBytes = std::max(StreamBytes.load(), Stream.workingSetBytes());
+    if (!consume(d)) break;
+  }
+}
+
+// Two cores without giving up streaming: one thread decodes (and copies each tetrahedron's
+// positions and scalars), the other casts, with a few batches in between.
+void StreamingRayCaster::runPipelined() {
+  constexpr size_t kBatch = 1024, kMaxBatches = 4;
+  std::mutex m;
+  std::condition_variable cv;
+  std::deque<std::vector<DecodedTet>> ready;
+  bool producerDone = false, stop = false;
+  std::vector<std::vector<DecodedTet>> spare;
+  std::thread producer([&] {
+    std::vector<DecodedTet> batch;
+    batch.reserve(kBatch);
+    DecodedTet d;
+    bool more = true;
+    while (more) {
+      more = Stream.next(d.st);
+      if (more) {
+        fill(d);
+        batch.push_back(d);
+      }
+      if (batch.size() == kBatch || (!more && !batch.empty())) {
+        uint64_t ws = Stream.workingSetBytes();
+        std::unique_lock<std::mutex> lock(m);
+        cv.wait(lock, [&] { return ready.size() < kMaxBatches || stop; });
+        if (stop) break;
+        if (ws > StreamBytes) StreamBytes = ws;
+        ready.push_back(std::move(batch));
+        batch = std::vector<DecodedTet>();
+        if (!spare.empty()) {
+          batch = std::move(spare.back());
+          spare.pop_back();
+        }
+        batch.clear();
+        batch.reserve(kBatch);
+        cv.notify_all();
+      }
+    }
+    std::lock_guard<std::mutex> lock(m);
+    producerDone = true;
+    cv.notify_all();
+  });
+  while (true) {
+    std::vector<DecodedTet> batch;
+    {
+      std::unique_lock<std::mutex> lock(m);
+      cv.wait(lock, [&] { return !ready.empty() || producerDone; });
+      if (ready.empty()) break;
+      batch = std::move(ready.front());
+      ready.pop_front();
+      cv.notify_all();
+    }
+    bool go = true;
+    for (const DecodedTet& d : batch)
+      if (!(go = consume(d))) break;
+    {
+      std::lock_guard<std::mutex> lock(m);
+      spare.push_back(std::move(batch));
+      if (!go) {
+        stop = true;
+        cv.notify_all();
+      }
+    }
+    if (!go) break;
+  }
+  producer.join();
 }
 
 Status renderStream(TetStream& stream, const ScalarSelection& scalar, const Camera& camera,

@@ -5,6 +5,7 @@
 #include "Plucker.h"
 #include "gatun/Render.h"
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <unordered_map>
@@ -54,6 +55,14 @@ struct LiveTet {
   bool queued = false, resident = false, alive = false;
 };
 
+/// A tetrahedron as the decoding thread hands it over: adjacency plus copies of what the caster
+/// needs, so the caster never reads the stream's growing vertex table.
+struct DecodedTet {
+  StreamTet st;
+  double p[4][3];
+  double s[4];
+};
+
 struct FaceKey {
   uint32_t a, b, c;
   bool operator==(const FaceKey& o) const { return a == o.a && b == o.b && c == o.c; }
@@ -77,8 +86,12 @@ private:
   void addBoundaryCrossings(uint32_t face, std::vector<struct Crossing>& out) const;
   void buildSegments(std::vector<struct Crossing>& crossings);
   // per tetrahedron
-  uint32_t admit(const StreamTet& t);
+  uint32_t admit(const DecodedTet& t);
   uint32_t hookFace(uint32_t tet, int k, const StreamTet& st);
+  void fill(DecodedTet& d) const; // decoding side: positions and scalars of the tetrahedron
+  bool consume(const DecodedTet& d); // false: stop (cancelled)
+  void runSerial();
+  void runPipelined();
   void classify(LiveTet& t) const;
   bool reachesNoPixel(const LiveTet& t) const;
   bool ready(const LiveTet& t) const;
@@ -130,6 +143,8 @@ private:
   RenderCounters C;
   std::chrono::steady_clock::time_point Start;
   bool FirstDone = false;
+  bool Cancelled = false;
+  std::atomic<uint64_t> StreamBytes{0}; // the stream's working set, as reported by the decoding side
 };
 
 } // namespace gatun
