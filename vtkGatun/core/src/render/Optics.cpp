@@ -62,6 +62,16 @@ void moments(double b, int K, double* m) {
 double meanTransmittance(double D, double E) {
   // Psi = int_0^1 exp(-(D u + a u^2)) du with a = (E - D) / 2.
   const double a = 0.5 * (E - D);
+  if (std::max(D, E) < 0.02) {
+    // Small depths (most pieces of a fine mesh): Psi = sum_n (-1)^n / n! int_0^1 (D u + a u^2)^n du
+    // to 4th order, error below 3e-11.
+    const double D2 = D * D, a2 = a * a;
+    const double i1 = D / 2 + a / 3;
+    const double i2 = D2 / 3 + D * a / 2 + a2 / 5;
+    const double i3 = D2 * D / 4 + 3 * D2 * a / 5 + D * a2 / 2 + a2 * a / 7;
+    const double i4 = D2 * D2 / 5 + 2 * D2 * D * a / 3 + 6 * D2 * a2 / 7 + D * a2 * a / 2 + a2 * a2 / 9;
+    return 1 - i1 + i2 / 2 - i3 / 6 + i4 / 24;
+  }
   if (std::abs(a) < 0.05) {
     // exp(-a u^2) = sum_n (-a)^n u^(2n) / n!, with only as many terms as |a| needs for 1e-13.
     const double aa = std::abs(a);
@@ -85,6 +95,12 @@ double meanTransmittance(double D, double E) {
 }
 
 namespace {
+
+/// Whether a transfer-function node lies strictly between lo and hi (nodes are sorted).
+bool nodeBetween(const std::vector<double>& xs, double lo, double hi) {
+  auto it = std::upper_bound(xs.begin(), xs.end(), lo);
+  return it != xs.end() && *it < hi;
+}
 
 /// Breakpoints of the transfer functions strictly between s0 and s1, ordered from s0 to s1.
 void breakpoints(const TransferFunction& tf, double s0, double s1, std::vector<double>& out) {
@@ -122,6 +138,8 @@ Rgba piece(const TransferFunction& tf, double sf, double sb, double L) {
 Rgba integrateExact(const TransferFunction& tf, double s0, double s1, double L) {
   Rgba acc;
   if (!(L > 0)) return acc;
+  const double lo = std::min(s0, s1), hi = std::max(s0, s1);
+  if (!nodeBetween(tf.colorX, lo, hi) && !nodeBetween(tf.opacityX, lo, hi)) return piece(tf, s0, s1, L);
   thread_local std::vector<double> bp;
   breakpoints(tf, s0, s1, bp);
   double prevS = s0, prevW = 0;
