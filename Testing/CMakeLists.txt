@@ -73,7 +73,7 @@ foreach(_exe TestGatunRoundTrip TestGatunComparators TestGatunNonTetrahedral Tes
   target_compile_options(${_exe} PRIVATE -Wall -Wextra)
 endforeach()
 add_executable(gatunMeshCheck Cxx/GatunMeshCheck.cxx)
-target_link_libraries(gatunMeshCheck PRIVATE gatunTestSupport)
+target_link_libraries(gatunMeshCheck PRIVATE gatunTestSupport VTK::IOExodus)
 
 set(_gatun_cli "$<TARGET_FILE:gatun>")
 set(_gatun_check "$<TARGET_FILE:gatunMeshCheck>")
@@ -186,6 +186,10 @@ foreach(_mesh curv_small_f64 tetgen_cavity)
       "${GATUN_TEST_DATA}/${_mesh}.vtu" "${GATUN_TEST_TEMP}/cli-legacy" --legacy
     LABELS "cli" FIXTURES gatun_meshes)
 endforeach()
+gatun_add_test(gatun.cli.curv_small_f32.exodus
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_exodus.sh" ${_gatun_cli} ${_gatun_check}
+    "${GATUN_TEST_DATA}/curv_small_f32.vtu" "${GATUN_TEST_TEMP}/cli-exodus"
+  LABELS "cli" FIXTURES gatun_meshes)
 gatun_add_test(gatun.cli.combustor
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_roundtrip.sh" ${_gatun_cli} ${_gatun_check}
     "${GATUN_TEST_TEMP}/cli-combustor/combustor.vtu" "${GATUN_TEST_TEMP}/cli-combustor"
