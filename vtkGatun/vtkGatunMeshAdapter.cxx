@@ -164,6 +164,9 @@ bool vtkGatunMeshAdapter::ArrayToGatun(
   vtkDataArray* numeric = vtkDataArray::SafeDownCast(array);
   if (numeric && ToGatunType(numeric->GetDataType(), out.type))
   {
+    // The VTK type itself (char vs signed char, long vs long long, vtkIdType) rides along so the
+    // reader recreates the same array class.
+    out.typeHint = static_cast<uint8_t>(numeric->GetDataType());
     CopyValueBytes(numeric, out.bytes);
     return true;
   }
@@ -350,7 +353,14 @@ vtkAbstractArray* vtkGatunMeshAdapter::ArrayFromGatun(
   // The format has one 64-bit signed type. VTK requires global ids to be a vtkIdTypeArray, and
   // pedigree ids normally are; every other 64-bit array becomes vtkTypeInt64Array.
   const bool idType = isIds && in.type == ScalarType::Int64 && sizeof(vtkIdType) == 8;
-  vtkAbstractArray* out = vtkAbstractArray::CreateArray(idType ? VTK_ID_TYPE : ToVTKType(in.type));
+  int vtkType = idType ? VTK_ID_TYPE : ToVTKType(in.type);
+  // Files written from VTK name the exact VTK type; use it when it agrees with the stored one.
+  ScalarType hinted;
+  if (in.typeHint != 0 && ToGatunType(in.typeHint, hinted) && hinted == in.type)
+  {
+    vtkType = in.typeHint;
+  }
+  vtkAbstractArray* out = vtkAbstractArray::CreateArray(vtkType);
   vtkDataArray* numeric = vtkDataArray::SafeDownCast(out);
   if (!out || (in.type != ScalarType::String && !numeric) ||
     (numeric && in.bytes.size() % (scalarSize(in.type) * std::max<uint32_t>(in.components, 1))))

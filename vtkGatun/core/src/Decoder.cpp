@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 namespace gatun {
@@ -36,6 +37,7 @@ DataArray makeArray(const ArrayDescriptor& d) {
   a.name = d.name;
   a.hasName = d.hasName;
   a.type = d.type;
+  a.typeHint = d.typeHint;
   a.components = d.components;
   a.componentNames = d.componentNames;
   return a;
@@ -101,7 +103,17 @@ Status assemble(TetStream::Impl& s, Mesh& mesh) {
 Status readInfo(const uint8_t* data, size_t size, FileInfo& info) {
   Meta meta;
   std::vector<SectionView> sections;
-  return readHeader(data, size, true, meta, sections, info);
+  Status s = readHeader(data, size, true, meta, sections, info);
+  if (!s || !meta.fieldArrays) return s;
+  // Field data is small: list its arrays too.
+  for (const SectionView& v : sections)
+    if (v.kind == SectionKind::FieldData) {
+      std::vector<DataArray> arrays;
+      s = parseFieldData(v.data, v.size, meta.fieldArrays, arrays);
+      if (!s) return s;
+      for (const DataArray& a : arrays) info.fieldArrays.push_back({a.name, a.type, a.components});
+    }
+  return Status::ok();
 }
 
 Status decode(const uint8_t* data, size_t size, Mesh& mesh, const DecoderOptions& options, DecodeStats* stats) {
@@ -135,6 +147,9 @@ Status decode(const uint8_t* data, size_t size, Mesh& mesh, const DecoderOptions
 }
 
 Status readFile(const std::string& path, std::vector<uint8_t>& bytes) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    return {StatusCode::IoError, "'" + path + "' is not a regular file (missing, or a directory)"};
   std::ifstream in(path, std::ios::binary);
   if (!in) return {StatusCode::IoError, "cannot open '" + path + "' for reading"};
   in.seekg(0, std::ios::end);

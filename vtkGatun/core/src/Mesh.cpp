@@ -38,6 +38,7 @@ namespace {
 std::string compareArray(const std::string& where, const DataArray& a, const DataArray& b) {
   std::ostringstream s;
   if (a.name != b.name || a.hasName != b.hasName) s << where << ": name '" << a.name << "' vs '" << b.name << "'";
+  else if (a.typeHint != b.typeHint) s << where << " '" << a.name << "': type hint " << int(a.typeHint) << " vs " << int(b.typeHint);
   else if (a.type != b.type) s << where << " '" << a.name << "': type " << scalarTypeName(a.type) << " vs " << scalarTypeName(b.type);
   else if (a.components != b.components) s << where << " '" << a.name << "': " << a.components << " vs " << b.components << " components";
   else if (a.componentNames != b.componentNames) s << where << " '" << a.name << "': component names differ";

@@ -11,6 +11,7 @@ void writeDescriptor(ByteWriter& w, const ArrayDescriptor& d) {
   w.str(d.name);
   w.u8(d.hasName ? 1 : 0);
   w.u8(uint8_t(d.type));
+  w.u8(d.typeHint);
   w.u32(d.components);
   w.u32(uint32_t(d.componentNames.size()));
   for (const auto& n : d.componentNames) w.str(n);
@@ -20,6 +21,7 @@ bool readDescriptor(ByteReader& r, ArrayDescriptor& d, bool allowString) {
   if (!r.str(d.name)) return false;
   d.hasName = r.u8() != 0;
   uint8_t t = r.u8();
+  d.typeHint = r.u8();
   d.components = r.u32();
   uint32_t names = r.u32();
   if (!r.ok() || !isValidScalarType(t) || (!allowString && t == uint8_t(ScalarType::String))) return false;
@@ -50,6 +52,7 @@ ArrayDescriptor describe(const DataArray& a) {
   d.name = a.name;
   d.hasName = a.hasName;
   d.type = a.type;
+  d.typeHint = a.typeHint;
   d.components = a.components;
   d.componentNames = a.componentNames;
   return d;
@@ -137,6 +140,7 @@ Status parseFieldData(const uint8_t* data, size_t size, uint32_t count, std::vec
     a.name = d.name;
     a.hasName = d.hasName;
     a.type = d.type;
+    a.typeHint = d.typeHint;
     a.components = d.components;
     a.componentNames = d.componentNames;
     uint64_t n = r.u64();

@@ -22,6 +22,7 @@ struct ArrayDescriptor {
   std::string name;
   bool hasName = true;
   ScalarType type = ScalarType::Float32;
+  uint8_t typeHint = 0;
   uint32_t components = 1;
   std::vector<std::string> componentNames;
 };

@@ -97,6 +97,7 @@ void addAllArrayKinds(Mesh& m, uint32_t seed) {
   for (int i = 0; i < 9; ++i) tensor.componentNames.push_back("T" + std::to_string(i));
   fill(tensor, np);
   m.pointData.arrays.push_back(tensor);
+  m.pointData.arrays[0].typeHint = 2; // e.g. VTK_CHAR: must survive
   DataArray unnamed;
   unnamed.name = "";
   unnamed.hasName = false;

@@ -31,6 +31,10 @@ struct DataArray {
   std::vector<uint8_t> bytes;               // numeric types
   std::vector<std::string> strings;         // ScalarType::String only
   bool hasName = true;                      // VTK arrays may be unnamed
+  /// The producing library's own type id, kept and restored but not interpreted by the codec:
+  /// VTK's data type (VTK_CHAR vs VTK_SIGNED_CHAR, VTK_LONG vs VTK_LONG_LONG, VTK_ID_TYPE, ...)
+  /// so an array comes back as the same class. 0: none.
+  uint8_t typeHint = 0;
 
   uint64_t valueCount() const;              // tuples * components
   uint64_t tupleCount() const;
