@@ -1,0 +1,78 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="sources">
+    <!-- ================================================================== -->
+    <SourceProxy name="GatunReader"
+                 class="vtkGatunReader"
+                 label="Gatun Reader">
+      <Documentation short_help="Read a losslessly compressed tetrahedral mesh (.gtn)."
+                     long_help="Reads a .gtn file into an unstructured grid of tetrahedra.">
+        The Gatun reader decodes a .gtn file (a tetrahedral mesh compressed losslessly by the
+        Gatun writer) into a vtkUnstructuredGrid with exactly the points, tetrahedra, point,
+        cell and field data that were written. Only the selected point and cell arrays are
+        decoded. In parallel, process 0 reads the whole mesh and the others get an empty grid.
+      </Documentation>
+      <StringVectorProperty name="FileName"
+                            animateable="0"
+                            command="SetFileName"
+                            number_of_elements="1"
+                            panel_visibility="never">
+        <FileListDomain name="files" />
+        <Documentation>The .gtn file to read.</Documentation>
+      </StringVectorProperty>
+
+      <StringVectorProperty name="PointArrayInfo"
+                            information_only="1">
+        <ArraySelectionInformationHelper attribute_name="Point" />
+      </StringVectorProperty>
+      <StringVectorProperty name="PointArrayStatus"
+                            command="SetPointArrayStatus"
+                            element_types="2 0"
+                            information_property="PointArrayInfo"
+                            number_of_elements="0"
+                            number_of_elements_per_command="2"
+                            repeat_command="1">
+        <ArraySelectionDomain name="array_list">
+          <RequiredProperties>
+            <Property name="PointArrayInfo" function="ArrayList" />
+          </RequiredProperties>
+        </ArraySelectionDomain>
+        <Documentation>The point arrays to decode (all by default).</Documentation>
+      </StringVectorProperty>
+
+      <StringVectorProperty name="CellArrayInfo"
+                            information_only="1">
+        <ArraySelectionInformationHelper attribute_name="Cell" />
+      </StringVectorProperty>
+      <StringVectorProperty name="CellArrayStatus"
+                            command="SetCellArrayStatus"
+                            element_types="2 0"
+                            information_property="CellArrayInfo"
+                            number_of_elements="0"
+                            number_of_elements_per_command="2"
+                            repeat_command="1">
+        <ArraySelectionDomain name="array_list">
+          <RequiredProperties>
+            <Property name="CellArrayInfo" function="ArrayList" />
+          </RequiredProperties>
+        </ArraySelectionDomain>
+        <Documentation>The cell arrays to decode (all by default).</Documentation>
+      </StringVectorProperty>
+
+      <PropertyGroup label="Cell/Point Array Status"
+                     name="CellPointArrayStatus"
+                     panel_visibility="default"
+                     panel_widget="ArrayStatus">
+        <Property name="CellArrayInfo" />
+        <Property name="CellArrayStatus" />
+        <Property name="PointArrayInfo" />
+        <Property name="PointArrayStatus" />
+      </PropertyGroup>
+
+      <Hints>
+        <ReaderFactory extensions="gtn"
+                       file_description="Gatun compressed tetrahedral mesh" />
+      </Hints>
+      <!-- End of GatunReader -->
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
