@@ -1,0 +1,70 @@
+# Tests of the ParaView plugin (label "plugin"), run in the plugin build tree:
+#   ctest --test-dir <plugin build> -L plugin --output-on-failure
+# GatunPlugin.Proxies needs no display. GatunPlugin.Pvbatch and GatunPlugin.GUI start an Xvfb of
+# their own through xvfb-run (Debian's ParaView renders only through X).
+
+set(_gatun_plugin_file "$<TARGET_FILE:GatunPlugin>")
+set(_gatun_scratch "${CMAKE_CURRENT_BINARY_DIR}/scratch")
+
+# (1) The server manager in-process: reader/writer proxies, factories, bit-exact round trips.
+# The comparison helpers are the main test suite's (Testing/Common), compiled here against
+# ParaView's VTK.
+add_executable(TestGatunPluginProxies
+  TestGatunPluginProxies.cxx
+  "${PROJECT_SOURCE_DIR}/Testing/Common/GatunTestUtilities.cxx")
+target_include_directories(TestGatunPluginProxies PRIVATE "${PROJECT_SOURCE_DIR}/Testing/Common")
+target_link_libraries(TestGatunPluginProxies PRIVATE
+  Gatun::vtkGatun
+  ParaView::RemotingApplication
+  ParaView::RemotingServerManager
+  ParaView::RemotingCore
+  ParaView::RemotingViews
+  VTK::CommonDataModel
+  VTK::FiltersCore
+  VTK::FiltersGeneral
+  VTK::IOLegacy
+  VTK::IOXML)
+add_test(NAME GatunPlugin.Proxies
+  COMMAND TestGatunPluginProxies "${_gatun_plugin_file}" "${_gatun_scratch}/proxies")
+
+# (2) pvbatch: LoadPlugin, write a .gtn, OpenDataFile, volume render, SaveScreenshot, not blank.
+# (3) the paraview GUI: starts with the plugin, opens a .gtn (--data), applies it, exits cleanly.
+# Both need ParaView's Python modules (python3-paraview, unpacked: see GatunFindParaView.cmake)
+# and an X display, which xvfb-run provides.
+find_program(GATUN_PVBATCH NAMES pvbatch HINTS "${ParaView_PREFIX_PATH}/bin"
+  DOC "ParaView's pvbatch, for the plugin's pvbatch and GUI tests")
+find_program(GATUN_PARAVIEW NAMES paraview HINTS "${ParaView_PREFIX_PATH}/bin"
+  DOC "ParaView's GUI client, for the plugin's GUI smoke test")
+find_program(GATUN_XVFB_RUN NAMES xvfb-run DOC "xvfb-run (package xvfb), for the rendering tests")
+
+set(_gatun_missing "")
+foreach(_what IN ITEMS GATUN_PVBATCH GATUN_PARAVIEW GATUN_XVFB_RUN)
+  if(NOT ${_what})
+    string(APPEND _gatun_missing " ${_what}")
+  endif()
+endforeach()
+if(NOT GATUN_PARAVIEW_PYTHONPATH)
+  string(APPEND _gatun_missing " GATUN_PARAVIEW_PYTHONPATH(python3-paraview)")
+endif()
+
+if(_gatun_missing)
+  # Registered anyway, failing with the reason, so a missing tool cannot pass for a passing test.
+  message(WARNING "Gatun plugin: the pvbatch and GUI tests cannot run, missing:${_gatun_missing}")
+  foreach(_test IN ITEMS GatunPlugin.Pvbatch GatunPlugin.GUI)
+    add_test(NAME ${_test} COMMAND sh -c "echo 'cannot run: missing${_gatun_missing}' >&2; exit 1")
+  endforeach()
+else()
+  add_test(NAME GatunPlugin.Pvbatch
+    COMMAND "${GATUN_XVFB_RUN}" -a -s "-screen 0 1280x1024x24"
+      "${GATUN_PVBATCH}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestGatunPvbatch.py"
+      "${_gatun_plugin_file}" "${_gatun_scratch}/pvbatch")
+  add_test(NAME GatunPlugin.GUI
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/GUI/TestGatunGUI.sh"
+      "${GATUN_PARAVIEW}" "${GATUN_PVBATCH}" "$<TARGET_FILE_DIR:GatunPlugin>" "${_gatun_scratch}/gui")
+  set_tests_properties(GatunPlugin.Pvbatch GatunPlugin.GUI PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${GATUN_PARAVIEW_PYTHONPATH}"
+    TIMEOUT 300)
+endif()
+set_tests_properties(GatunPlugin.Proxies GatunPlugin.Pvbatch GatunPlugin.GUI PROPERTIES
+  LABELS plugin)
+set_tests_properties(GatunPlugin.Proxies PROPERTIES TIMEOUT 300)

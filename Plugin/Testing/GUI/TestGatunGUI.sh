@@ -1,0 +1,60 @@
+#!/bin/bash
+# GUI smoke test of the Gatun plugin: the paraview client starts with the plugin, opens a .gtn
+# from the command line (the reader factory picks GatunReader), applies it, and exits cleanly.
+#
+#   TestGatunGUI.sh <paraview> <pvbatch> <plugin directory> <scratch directory>
+#
+# Needs PYTHONPATH with ParaView's Python modules (for pvbatch, which writes the test file) and
+# starts its own Xvfb through xvfb-run. Passes only if paraview exits with status 0, its log shows
+# the GatunReader proxy executing and building a representation, the test script succeeded, and
+# no error was logged.
+set -euo pipefail
+
+if [ $# -ne 4 ]; then
+  echo "usage: $0 <paraview> <pvbatch> <plugin directory> <scratch directory>" >&2
+  exit 2
+fi
+paraview=$1 pvbatch=$2 plugin_dir=$3 scratch=$4
+here=$(cd "$(dirname "$0")" && pwd)
+mkdir -p "$scratch"
+data="$scratch/gui-sample.gtn"
+log="$scratch/paraview.log"
+
+fail() {
+  echo "FAIL: $*" >&2
+  if [ -f "$log" ]; then
+    echo "---- paraview log ($log), last 40 lines ----" >&2
+    tail -n 40 "$log" >&2
+  fi
+  exit 1
+}
+
+command -v xvfb-run > /dev/null || fail "xvfb-run not found (apt-get install -y xvfb xauth)"
+
+# The test file, written by the plugin's writer in pvbatch.
+xvfb-run -a "$pvbatch" "$here/../Python/gatun_sample.py" "$plugin_dir/GatunPlugin.so" "$data" \
+  > "$scratch/pvbatch.log" 2>&1 || { cat "$scratch/pvbatch.log" >&2; fail "pvbatch could not write $data"; }
+[ -s "$data" ] || fail "no test file $data"
+
+# --dr: no user settings; --plugins takes the plugin's name and --plugin-search-paths its folder;
+# --exit needs a test script. The pipeline log shows which proxies executed.
+status=0
+PARAVIEW_LOG_PIPELINE_VERBOSITY=INFO \
+  timeout 180 xvfb-run -a -s "-screen 0 1280x1024x24" \
+  "$paraview" --dr --plugin-search-paths="$plugin_dir" --plugins=GatunPlugin \
+  --data="$data" --test-script="$here/apply.xml" --exit > "$log" 2>&1 || status=$?
+# Strip the terminal colour codes of ParaView's logger.
+sed -i 's/\x1b\[[0-9;]*m//g' "$log"
+
+[ "$status" -ne 124 ] || fail "paraview did not exit within 180 s (a dialog waiting for input?)"
+[ "$status" -eq 0 ] || fail "paraview exited with status $status"
+grep -q "\[sources, GatunReader\]" "$log" \
+  || fail "no GatunReader proxy was created for $data (plugin not loaded, or not chosen for .gtn)"
+grep -q "gui-sample.gtn: update pipeline(" "$log" || fail "the reader never executed (Apply not played?)"
+grep -q "gui-sample.gtn(UnstructuredGridRepresentation)" "$log" \
+  || fail "no unstructured-grid representation was made for the mesh"
+grep -q "is finished. Success =  true" "$log" || fail "the test script did not succeed"
+if grep -E "ERR\||Failed to load|Cannot open data file|Could not|Segmentation|FATL\|" "$log"; then
+  fail "paraview logged errors"
+fi
+echo "paraview opened $data with GatunReader, applied it and exited cleanly"
