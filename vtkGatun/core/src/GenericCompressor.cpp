@@ -25,7 +25,7 @@ bool compressGeneric(Method m, const std::vector<uint8_t>& in, std::vector<uint8
   }
   if (m == Method::Zstd) {
     out.resize(ZSTD_compressBound(in.size()));
-    size_t n = ZSTD_compress(out.data(), out.size(), in.data(), in.size(), 19);
+    size_t n = ZSTD_compress(out.data(), out.size(), in.data(), in.size(), 12);
     if (ZSTD_isError(n)) return false;
     out.resize(n);
     return true;
@@ -33,7 +33,7 @@ bool compressGeneric(Method m, const std::vector<uint8_t>& in, std::vector<uint8
   if (m == Method::Lzma) {
     out.resize(lzma_stream_buffer_bound(in.size()));
     size_t pos = 0;
-    if (lzma_easy_buffer_encode(6 | LZMA_PRESET_EXTREME, LZMA_CHECK_NONE, nullptr, in.data(), in.size(),
+    if (lzma_easy_buffer_encode(6, LZMA_CHECK_NONE, nullptr, in.data(), in.size(),
                                 out.data(), &pos, out.size()) != LZMA_OK)
       return false;
     out.resize(pos);
