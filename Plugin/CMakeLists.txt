@@ -16,6 +16,16 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
 # A plugin is a shared library that ParaView dlopen()s; the module it carries is shared too.
 set(BUILD_SHARED_LIBS ON)
 
+# The "Gatun Volume" representation needs vtkGatunStreamingRayCaster in the vtkGatun module.
+file(READ "${PROJECT_SOURCE_DIR}/vtkGatun/CMakeLists.txt" _gatun_module_cmake)
+if(_gatun_module_cmake MATCHES "vtkGatunStreamingRayCaster"
+    AND EXISTS "${PROJECT_SOURCE_DIR}/vtkGatun/vtkGatunStreamingRayCaster.h")
+  set(GATUN_PLUGIN_VOLUME_MAPPER ON)
+else()
+  set(GATUN_PLUGIN_VOLUME_MAPPER OFF)
+endif()
+message(STATUS "Gatun plugin: \"Gatun Volume\" representation (vtkGatunStreamingRayCaster): ${GATUN_PLUGIN_VOLUME_MAPPER}")
+
 # paraview_plugin_build() enters the directory holding paraview.plugin, which calls
 # paraview_add_plugin(). The plugin lands in
 #   <build>/lib/paraview-5.11/plugins/GatunPlugin/GatunPlugin.so

@@ -1,11 +1,23 @@
 # The plugin proper: the vtkGatun module, built unchanged from ../../vtkGatun against ParaView's
 # VTK, plus the server-manager XML that turns its classes into ParaView proxies.
+#
+# With GATUN_PLUGIN_VOLUME_MAPPER (set in ../CMakeLists.txt when the module has
+# vtkGatunStreamingRayCaster) the plugin also builds its ParaView-only module (Representation/:
+# vtkGatunVolumeRepresentation) and offers the ray caster as the "Gatun Volume" representation
+# of unstructured grids.
+set(_gatun_modules Gatun::vtkGatun)
+set(_gatun_module_files "${PROJECT_SOURCE_DIR}/vtkGatun/vtk.module")
+set(_gatun_xmls GatunReader.xml GatunWriter.xml)
+if(GATUN_PLUGIN_VOLUME_MAPPER)
+  list(APPEND _gatun_modules Gatun::vtkGatunParaView)
+  list(APPEND _gatun_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Representation/vtk.module")
+  list(APPEND _gatun_xmls GatunRepresentation.xml)
+endif()
+
 paraview_add_plugin(GatunPlugin
   VERSION "${PROJECT_VERSION}"
   REQUIRED_ON_SERVER
   XML_DOCUMENTATION OFF
-  MODULES Gatun::vtkGatun
-  MODULE_FILES "${PROJECT_SOURCE_DIR}/vtkGatun/vtk.module"
-  SERVER_MANAGER_XML
-    GatunReader.xml
-    GatunWriter.xml)
+  MODULES ${_gatun_modules}
+  MODULE_FILES ${_gatun_module_files}
+  SERVER_MANAGER_XML ${_gatun_xmls})

@@ -1,0 +1,107 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="representations">
+    <!-- ================================================================== -->
+    <!-- ParaView's unstructured-grid volume representation (its SI class, its four mapper
+         sub-proxies and all its properties are inherited) with vtkGatunStreamingRayCaster
+         registered as a fifth mapper and active by default. -->
+    <RepresentationProxy name="GatunVolumeRepresentation"
+                         class="vtkGatunVolumeRepresentation"
+                         processes="client|renderserver|dataserver"
+                         base_proxygroup="representations"
+                         base_proxyname="UnstructuredGridVolumeRepresentation">
+      <Documentation>
+        Volume rendering of tetrahedral meshes with Gatun's streaming ray caster, which renders
+        from the compressed mesh, decoding tetrahedra as the rays need them.
+      </Documentation>
+      <!-- override="1": a property of the base proxy redefined here (without it ParaView 5.11
+           crashes while merging the definitions). -->
+      <StringVectorProperty name="SelectMapper"
+                            override="1"
+                            command="SetActiveVolumeMapper"
+                            default_values="Gatun streaming ray cast"
+                            number_of_elements="1">
+        <StringListDomain name="list">
+          <String value="Gatun streaming ray cast" />
+          <String value="Projected tetra" />
+          <String value="Z sweep" />
+          <String value="Bunyk ray cast" />
+          <String value="Resample To Image" />
+        </StringListDomain>
+        <Documentation>The volume mapper (the Gatun streaming ray cast by default).</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="GatunIntegrator"
+                         label="Gatun Integrator"
+                         command="SetGatunIntegrator"
+                         number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Exact" />
+          <Entry value="1" text="Sampled" />
+        </EnumerationDomain>
+        <Documentation>
+          Exact: the closed-form integral of each piece of a ray; Sampled: samples at
+          GatunSampleDistance.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="GatunSampleDistance"
+                            label="Gatun Sample Distance"
+                            command="SetGatunSampleDistance"
+                            number_of_elements="1"
+                            default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          Sample spacing of the Sampled integrator, in world units (0: a quarter of the scalar
+          opacity unit distance).
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="GatunNumberOfThreads"
+                         label="Gatun Threads"
+                         command="SetGatunNumberOfThreads"
+                         number_of_elements="1"
+                         default_values="2">
+        <IntRangeDomain name="range" min="1" max="64" />
+        <Documentation>Threads of the ray caster (one decodes while the others cast).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="GatunUseDepthBuffer"
+                         label="Gatun Use Depth Buffer"
+                         command="SetGatunUseDepthBuffer"
+                         number_of_elements="1"
+                         default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Stop the rays at opaque geometry already drawn.</Documentation>
+      </IntVectorProperty>
+      <!-- End of GatunVolumeRepresentation -->
+    </RepresentationProxy>
+
+    <!-- ================================================================== -->
+    <!-- "Gatun Volume" in the representation list of unstructured grids, next to "Volume",
+         sharing its colour map, opacity function and other volume settings. -->
+    <Extension name="UnstructuredGridRepresentation">
+      <RepresentationType subproxy="GatunVolumeRepresentation" text="Gatun Volume" />
+      <SubProxy>
+        <Proxy name="GatunVolumeRepresentation"
+               proxygroup="representations"
+               proxyname="GatunVolumeRepresentation" />
+        <ShareProperties subproxy="VolumeRepresentation">
+          <Exception name="Input" />
+          <Exception name="Visibility" />
+          <Exception name="SelectMapper" />
+        </ShareProperties>
+        <ExposedProperties>
+          <PropertyGroup label="Gatun Volume Rendering">
+            <Property name="GatunIntegrator" />
+            <Property name="GatunSampleDistance" />
+            <Property name="GatunNumberOfThreads" panel_visibility="advanced" />
+            <Property name="GatunUseDepthBuffer" panel_visibility="advanced" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator"
+                                       mode="visibility"
+                                       property="Representation"
+                                       value="Gatun Volume" />
+            </Hints>
+          </PropertyGroup>
+        </ExposedProperties>
+      </SubProxy>
+    </Extension>
+  </ProxyGroup>
+</ServerManagerConfiguration>
