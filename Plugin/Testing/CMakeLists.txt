@@ -1,7 +1,7 @@
 # Tests of the ParaView plugin (label "plugin"), run in the plugin build tree:
 #   ctest --test-dir <plugin build> -L plugin --output-on-failure
-# GatunPlugin.Proxies needs no display. GatunPlugin.Pvbatch and GatunPlugin.GUI start an Xvfb of
-# their own through xvfb-run (Debian's ParaView renders only through X).
+# GatunPlugin.Proxies needs no display. The pvbatch and GUI tests start an Xvfb of their own
+# through xvfb-run (Debian's ParaView renders only through X).
 
 set(_gatun_plugin_file "$<TARGET_FILE:GatunPlugin>")
 set(_gatun_scratch "${CMAKE_CURRENT_BINARY_DIR}/scratch")
@@ -50,8 +50,13 @@ endif()
 if(_gatun_missing)
   # Registered anyway, failing with the reason, so a missing tool cannot pass for a passing test.
   message(WARNING "Gatun plugin: the pvbatch and GUI tests cannot run, missing:${_gatun_missing}")
-  foreach(_test IN ITEMS GatunPlugin.Pvbatch GatunPlugin.GUI)
+  set(_gatun_display_tests GatunPlugin.Pvbatch GatunPlugin.GUI)
+  if(GATUN_PLUGIN_VOLUME_MAPPER)
+    list(APPEND _gatun_display_tests GatunPlugin.PvbatchGatunVolume GatunPlugin.GUIGatunVolume)
+  endif()
+  foreach(_test IN LISTS _gatun_display_tests)
     add_test(NAME ${_test} COMMAND sh -c "echo 'cannot run: missing${_gatun_missing}' >&2; exit 1")
+    set_tests_properties(${_test} PROPERTIES LABELS plugin)
   endforeach()
 else()
   add_test(NAME GatunPlugin.Pvbatch
@@ -64,6 +69,22 @@ else()
   set_tests_properties(GatunPlugin.Pvbatch GatunPlugin.GUI PROPERTIES
     ENVIRONMENT "PYTHONPATH=${GATUN_PARAVIEW_PYTHONPATH}"
     TIMEOUT 300)
+  # (4) "Gatun Volume": vtkGatunStreamingRayCaster inside ParaView's volume representation,
+  # compared with ParaView's Projected tetra rendering.
+  if(GATUN_PLUGIN_VOLUME_MAPPER)
+    add_test(NAME GatunPlugin.PvbatchGatunVolume
+      COMMAND "${GATUN_XVFB_RUN}" -a -s "-screen 0 1280x1024x24"
+        "${GATUN_PVBATCH}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestGatunPvbatchVolume.py"
+        "${_gatun_plugin_file}" "${_gatun_scratch}/pvbatch-gatun-volume")
+    add_test(NAME GatunPlugin.GUIGatunVolume
+      COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/GUI/TestGatunGUI.sh"
+        "${GATUN_PARAVIEW}" "${GATUN_PVBATCH}" "$<TARGET_FILE_DIR:GatunPlugin>"
+        "${_gatun_scratch}/gui-gatun-volume" "${CMAKE_CURRENT_SOURCE_DIR}/GUI/apply-gatun-volume.xml")
+    set_tests_properties(GatunPlugin.PvbatchGatunVolume GatunPlugin.GUIGatunVolume PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${GATUN_PARAVIEW_PYTHONPATH}"
+      TIMEOUT 300
+      LABELS plugin)
+  endif()
 endif()
 set_tests_properties(GatunPlugin.Proxies GatunPlugin.Pvbatch GatunPlugin.GUI PROPERTIES
   LABELS plugin)

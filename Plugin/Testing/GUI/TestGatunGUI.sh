@@ -2,7 +2,10 @@
 # GUI smoke test of the Gatun plugin: the paraview client starts with the plugin, opens a .gtn
 # from the command line (the reader factory picks GatunReader), applies it, and exits cleanly.
 #
-#   TestGatunGUI.sh <paraview> <pvbatch> <plugin directory> <scratch directory>
+#   TestGatunGUI.sh <paraview> <pvbatch> <plugin directory> <scratch directory> [events.xml]
+#
+# events.xml is the test script paraview plays (default apply.xml: press Apply;
+# apply-gatun-volume.xml also switches to the "Gatun Volume" representation).
 #
 # Needs PYTHONPATH with ParaView's Python modules (for pvbatch, which writes the test file) and
 # starts its own Xvfb through xvfb-run. Passes only if paraview exits with status 0, its log shows
@@ -10,12 +13,13 @@
 # no error was logged.
 set -euo pipefail
 
-if [ $# -ne 4 ]; then
-  echo "usage: $0 <paraview> <pvbatch> <plugin directory> <scratch directory>" >&2
+if [ $# -ne 4 ] && [ $# -ne 5 ]; then
+  echo "usage: $0 <paraview> <pvbatch> <plugin directory> <scratch directory> [events.xml]" >&2
   exit 2
 fi
 paraview=$1 pvbatch=$2 plugin_dir=$3 scratch=$4
 here=$(cd "$(dirname "$0")" && pwd)
+events=${5:-$here/apply.xml}
 mkdir -p "$scratch"
 data="$scratch/gui-sample.gtn"
 log="$scratch/paraview.log"
@@ -42,7 +46,7 @@ status=0
 PARAVIEW_LOG_PIPELINE_VERBOSITY=INFO \
   timeout 180 xvfb-run -a -s "-screen 0 1280x1024x24" \
   "$paraview" --dr --plugin-search-paths="$plugin_dir" --plugins=GatunPlugin \
-  --data="$data" --test-script="$here/apply.xml" --exit > "$log" 2>&1 || status=$?
+  --data="$data" --test-script="$events" --exit > "$log" 2>&1 || status=$?
 # Strip the terminal colour codes of ParaView's logger.
 sed -i 's/\x1b\[[0-9;]*m//g' "$log"
 
@@ -57,4 +61,4 @@ grep -q "is finished. Success =  true" "$log" || fail "the test script did not s
 if grep -E "ERR\||Failed to load|Cannot open data file|Could not|Segmentation|FATL\|" "$log"; then
   fail "paraview logged errors"
 fi
-echo "paraview opened $data with GatunReader, applied it and exited cleanly"
+echo "paraview opened $data with GatunReader, played $(basename "$events") and exited cleanly"

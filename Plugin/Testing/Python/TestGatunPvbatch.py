@@ -11,7 +11,6 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from paraview import simple  # noqa: E402
-from vtkmodules.vtkIOImage import vtkPNGReader  # noqa: E402
 
 import gatun_sample  # noqa: E402
 
@@ -68,23 +67,8 @@ view.ResetCamera()
 
 
 def screenshot_stats(name):
-    png = os.path.join(scratch, name)
-    if os.path.exists(png):
-        os.remove(png)
-    simple.SaveScreenshot(png, view, ImageResolution=[400, 300])
-    assert os.path.isfile(png), "no screenshot " + png
-    image = vtkPNGReader()
-    image.SetFileName(png)
-    image.Update()
-    scalars = image.GetOutput().GetPointData().GetScalars()
-    n, comps = scalars.GetNumberOfTuples(), scalars.GetNumberOfComponents()
-    lit, colours = 0, set()
-    for i in range(n):
-        rgb = tuple(int(scalars.GetComponent(i, c)) for c in range(min(comps, 3)))
-        if max(rgb) > 8:  # background is black
-            lit += 1
-        colours.add(rgb)
-    return n, lit, len(colours)
+    pixels = gatun_sample.screenshot_rgb(view, os.path.join(scratch, name))
+    return len(pixels), gatun_sample.lit_pixels(pixels), len(set(pixels))
 
 
 n, lit, colours = screenshot_stats("volume.png")
