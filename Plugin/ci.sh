@@ -4,9 +4,10 @@
 #      NOT python3-paraview: it conflicts with python3-vtk9, which the main build needs.
 #   2. unpack python3-paraview (same version as the installed paraview) into <build>/python3-paraview:
 #      its wrap hierarchy files are needed to build the plugin, its Python modules by pvbatch
-#   3. configure (-DGATUN_PARAVIEW_PLUGIN=ON) and build the plugin tree with -j2
+#   3. configure (-DGATUN_PARAVIEW_PLUGIN=ON) and build the plugin and its test program with -j2
 #   4. ctest -L plugin: the server-manager proxy test, the pvbatch volume-rendering test and the
-#      paraview GUI smoke test (the last two under xvfb-run)
+#      paraview GUI smoke test (under xvfb-run); when the vtkGatun module has
+#      vtkGatunStreamingRayCaster, also the "Gatun Volume" representation in pvbatch and the GUI
 #
 #   bash Plugin/ci.sh [build directory, default build-plugin (relative to the repository)]
 #
@@ -63,8 +64,10 @@ cmake -S "$repo" -B "$build" \
   -DGATUN_BUILD_TESTING=ON \
   -DPython3_EXECUTABLE=/usr/bin/python3 \
   -DGATUN_PARAVIEW_PYTHON_ROOT="$pvroot"
-step "building (-j$jobs)"
-cmake --build "$build" -j "$jobs"
+# Only what the plugin tests need: the plugin (with the core and the module) and the proxy test.
+# The core's own unit tests, also configured in this tree, belong to the main build.
+step "building GatunPlugin and TestGatunPluginProxies (-j$jobs)"
+cmake --build "$build" -j "$jobs" --target GatunPlugin TestGatunPluginProxies
 
 # ---- 4. tests -------------------------------------------------------------------------------------
 step "testing"
