@@ -72,6 +72,15 @@ double meanTransmittance(double D, double E) {
     const double i4 = D2 * D2 / 5 + 2 * D2 * D * a / 3 + 6 * D2 * a2 / 7 + D * a2 * a / 2 + a2 * a2 / 9;
     return 1 - i1 + i2 / 2 - i3 / 6 + i4 / 24;
   }
+  if (std::max(D, E) <= 1.0) {
+    // Moderate depths (nearly every piece of a real mesh): 5-point Gauss-Legendre of the smooth
+    // integrand; the error term (n!)^4 / ((2n+1) ((2n)!)^3) max|f^(10)| is below 2e-12 here.
+    static const double x[5] = {0.04691007703066800, 0.23076534494715845, 0.5, 0.76923465505284155, 0.95308992296933200};
+    static const double w[5] = {0.11846344252809454, 0.23931433524968324, 0.28444444444444444, 0.23931433524968324, 0.11846344252809454};
+    double sum = 0;
+    for (int i = 0; i < 5; ++i) sum += w[i] * std::exp(-(D * x[i] + a * x[i] * x[i]));
+    return sum;
+  }
   if (std::abs(a) < 0.05) {
     // exp(-a u^2) = sum_n (-a)^n u^(2n) / n!, with only as many terms as |a| needs for 1e-13.
     const double aa = std::abs(a);

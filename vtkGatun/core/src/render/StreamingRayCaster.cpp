@@ -204,6 +204,7 @@ void StreamingRayCaster::buildSegments(std::vector<Crossing>& cr) {
     r.s = c.s;
     r.dir = dir;
     r.face = c.face;
+    r.line = lineOf(c.pixel);
     Rays.push_back(r);
     ++Segments[seg].open;
     uint32_t id = uint32_t(Rays.size() - 1);
@@ -516,7 +517,7 @@ void StreamingRayCaster::advance(uint32_t r, uint32_t tid) {
   SubRay& ray = Rays[r];
   const LiveTet& t = Tets[tid];
   const uint32_t pixel = Segments[ray.segment].pixel;
-  const RayLine line = lineOf(pixel);
+  const RayLine& line = ray.line;
   int k;
   double w[3];
   if (!exitFace(t, line, ray.face, ray.dir, k, w)) {

@@ -25,6 +25,7 @@ struct SubRay {
   uint32_t face = kNone;    // face it is attached to
   double t = 0, s = 0;      // position along the ray and scalar there
   Rgba acc;                 // front: composited front to back; back: back to front ("under")
+  RayLine line;             // the pixel's ray (kept: recomputing it per step costs a square root)
   int8_t dir = 1;
   bool done = false;
 };
