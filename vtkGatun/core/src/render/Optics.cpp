@@ -73,12 +73,14 @@ double meanTransmittance(double D, double E) {
     return 1 - i1 + i2 / 2 - i3 / 6 + i4 / 24;
   }
   if (std::max(D, E) <= 1.0) {
-    // Moderate depths (nearly every piece of a real mesh): 5-point Gauss-Legendre of the smooth
-    // integrand; the error term (n!)^4 / ((2n+1) ((2n)!)^3) max|f^(10)| is below 2e-12 here.
-    static const double x[5] = {0.04691007703066800, 0.23076534494715845, 0.5, 0.76923465505284155, 0.95308992296933200};
-    static const double w[5] = {0.11846344252809454, 0.23931433524968324, 0.28444444444444444, 0.23931433524968324, 0.11846344252809454};
+    // Moderate depths (nearly every piece of a real mesh): 6-point Gauss-Legendre of the smooth
+    // integrand; the error term (n!)^4 / ((2n+1) ((2n)!)^3) max|f^(12)| is below 2e-16 here.
+    static const double x[6] = {0.033765242898423987, 0.16939530676686775, 0.38069040695840156,
+                                0.61930959304159844,  0.83060469323313225, 0.96623475710157601};
+    static const double w[6] = {0.085662246189585178, 0.18038078652406930, 0.23395696728634552,
+                                0.23395696728634552,  0.18038078652406930, 0.085662246189585178};
     double sum = 0;
-    for (int i = 0; i < 5; ++i) sum += w[i] * std::exp(-(D * x[i] + a * x[i] * x[i]));
+    for (int i = 0; i < 6; ++i) sum += w[i] * std::exp(-(D * x[i] + a * x[i] * x[i]));
     return sum;
   }
   if (std::abs(a) < 0.05) {
