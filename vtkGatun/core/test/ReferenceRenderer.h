@@ -28,13 +28,14 @@
 //    world unit, emission rgb(s) tau(s). Along the ray, with Phi(t) = int_0^t tau,
 //      C = int c(t) tau(t) exp(-Phi(t)) dt,   A = 1 - exp(-Phi(tMax)),
 //    i.e. premultiplied colour composited front to back over nothing.
-//  * Integration: each piece is split at every colour and opacity node the scalar crosses, so tau
-//    is linear on each sub-piece and Phi is an exact quadratic there. The colour integral is done
-//    numerically: each sub-piece is cut where Phi crosses an integer (so no sub-interval holds more
-//    than one e-fold of attenuation, whatever the optical depth, 1e-6 or 1e7), then adaptive
-//    8-point Gauss-Legendre in long double to a relative 1e-12 of each interval's weight. Colour
-//    and opacity are evaluated through TransferFunction::color / opacityAt at every quadrature
-//    node. Beyond a total optical depth of 80 (transmittance < 2e-35) nothing more is added.
+//  * Integration: each piece is split at every colour and opacity node the scalar crosses, so
+//    colour and tau are linear on each sub-piece between their values at its ends (evaluated with
+//    TransferFunction::color / opacityAt), and Phi is an exact quadratic there; A is exact. The
+//    colour integral is done numerically: each sub-piece is cut where Phi crosses an integer (so
+//    no interval holds more than one e-fold of attenuation, whatever the optical depth, 1e-6 or
+//    1e7), then adaptive 8-point Gauss-Legendre in long double to a relative 1e-12 of each
+//    interval's weight int tau exp(-Phi). Beyond a total optical depth of 80 (transmittance
+//    < 2e-35) nothing more is added.
 #pragma once
 #include "gatun/Mesh.h"
 #include "gatun/Render.h"

@@ -1,0 +1,626 @@
+// Renderer tests, part 1: ReferenceRenderer.* / ImageCompare.*: the float64 oracle
+// (ReferenceRenderer.h) checked against closed forms and hand values, and the comparison tools;
+// they need no engine.
+#include "ImageCompare.h"
+#include "ReferenceRenderer.h"
+#include "RenderMeshes.h"
+#include "gatun/Gatun.h"
+#include "gatun/Render.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+using namespace gatun;
+using namespace gatun::testing;
+
+namespace {
+
+constexpr double kLevel = 1.0 / 255;
+
+// ---------------------------------------------------------------------------------------------
+// Independent closed forms and brute force used to validate the oracle.
+
+// Ray / axis-aligned box [lo, hi] clipping (slab method), restricted to [0, tMax].
+bool slabClip(const Ray& r, const double lo[3], const double hi[3], double& t0, double& t1) {
+  t0 = 0;
+  t1 = r.tMax;
+  for (int k = 0; k < 3; ++k) {
+    if (r.direction[k] == 0) {
+      if (r.origin[k] < lo[k] || r.origin[k] > hi[k]) return false;
+      continue;
+    }
+    double a = (lo[k] - r.origin[k]) / r.direction[k], b = (hi[k] - r.origin[k]) / r.direction[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  return t1 > t0;
+}
+
+// int_0^L exp(-(p t + q t^2)) dt by composite Simpson in long double (smooth, moderate exponents).
+long double gaussianIntegral(long double p, long double q, long double L, int n = 2000) {
+  auto f = [&](long double t) { return std::exp(-(p * t + q * t * t)); };
+  const long double h = L / n;
+  long double s = f(0) + f(L);
+  for (int i = 1; i < n; ++i) s += f(i * h) * (i % 2 ? 4 : 2);
+  return s * h / 3;
+}
+
+// (1 - exp(-D)) / D - exp(-D), accurate for tiny D.
+long double linearColourWeight(long double D) {
+  if (D < 0.5L) {
+    long double sum = 0, pw = D, fact = 2; // term n: (-1)^(n+1) n D^n / (n+1)!
+    for (int n = 1; n < 40; ++n) {
+      sum += ((n % 2) ? 1 : -1) * n * pw / fact;
+      pw *= D;
+      fact *= n + 2;
+    }
+    return sum;
+  }
+  return -std::expm1(-D) / D - std::exp(-D);
+}
+
+TransferFunction linearTf(double maxOpacity, double unitDistance) {
+  // red = s, green = 0.5, blue = 1 - s; opacity = maxOpacity * s on [0, 1].
+  TransferFunction tf;
+  tf.colorX = {0, 1};
+  tf.colorRGB = {{0, 0.5, 1}, {1, 0.5, 0}};
+  tf.opacityX = {0, 1};
+  tf.opacity = {0, maxOpacity};
+  tf.unitDistance = unitDistance;
+  return tf;
+}
+
+TransferFunction constantTf(std::array<double, 3> rgb, double opacity, double unitDistance) {
+  TransferFunction tf;
+  tf.colorX = {0};
+  tf.colorRGB = {rgb};
+  tf.opacityX = {0};
+  tf.opacity = {opacity};
+  tf.unitDistance = unitDistance;
+  return tf;
+}
+
+double rel(double got, double want) { return std::abs(got - want) / std::max(std::abs(want), 1e-300); }
+
+Mesh singleTetMesh(const double p[4][3], const std::vector<uint32_t>& tets = {0, 1, 2, 3}) {
+  Mesh m;
+  m.points.type = ScalarType::Float64;
+  m.points.components = 3;
+  m.points.bytes.resize(4 * 3 * 8);
+  std::memcpy(m.points.bytes.data(), p, 4 * 3 * 8);
+  m.tets = tets;
+  return m;
+}
+
+// Camera-relative shift for the silhouette envelope: 1e-4 of a pixel.
+double envelopeShift(const Camera& c) {
+  if (c.parallel) return 1e-4 * 2 * c.parallelScale / c.height;
+  double d = 0;
+  for (int k = 0; k < 3; ++k) d += (c.focalPoint[k] - c.position[k]) * (c.focalPoint[k] - c.position[k]);
+  return 1e-4 * 2 * std::tan(0.5 * c.viewAngle * M_PI / 180) * std::sqrt(d) / c.height;
+}
+
+[[maybe_unused]] double elapsed(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+} // namespace
+
+// =============================================================================================
+// The oracle's own tests (no engine needed).
+
+TEST(ReferenceRenderer, GaussLegendreSubPieceMatchesClosedForms) {
+  // Constant attenuation, colour linear from c0 to c1: C = c0 A + (c1 - c0) ((1 - e^-D) / D - e^-D).
+  for (double D : {1e-6, 1e-4, 1e-2, 0.3, 1.0, 3.0, 17.0, 100.0, 1e4, 1e7}) {
+    TransferFunction tf = linearTf(1.0, 1.0);
+    tf.opacity = {0.5, 0.5}; // tau = 0.5 per unit
+    const double L = D / 0.5;
+    const RefRgba q = quadratureSubPiece(tf, 0, 1, L);
+    const RefRgba p = integratePiece(tf, 0, 1, L);
+    const long double A = -std::expm1(-(long double)D), w = linearColourWeight(D);
+    EXPECT_LT(rel(double(q.a), double(A)), 1e-11) << "D=" << D; // quadrature of tau exp(-Phi)
+    EXPECT_LT(rel(double(p.a), double(A)), 1e-15) << "D=" << D;
+    EXPECT_LT(rel(double(p.r), double(w)), 1e-10) << "D=" << D;           // red 0 -> 1
+    EXPECT_LT(rel(double(p.g), double(0.5L * A)), 1e-10) << "D=" << D;    // green constant
+    EXPECT_LT(rel(double(p.b), double(A - w)), 1e-10) << "D=" << D;       // blue 1 -> 0
+  }
+  // Linear attenuation (0 -> tau1), constant colour: A = 1 - exp(-tau1 L / 2), C = c A.
+  for (double D : {1e-6, 1e-3, 0.5, 2.0, 40.0, 1e3, 1e7}) {
+    TransferFunction tf = constantTf({0.25, 0.5, 1.0}, 0, 1.0);
+    tf.opacityX = {0, 1};
+    tf.opacity = {0, 2.0};
+    const double L = D; // Phi(L) = 2 L / 2
+    const RefRgba p = integratePiece(tf, 0, 1, L);
+    const long double A = -std::expm1(-(long double)D);
+    EXPECT_LT(rel(double(p.a), double(A)), 1e-15) << "D=" << D;
+    EXPECT_LT(rel(double(p.b), double(A)), 1e-10) << "D=" << D;
+    EXPECT_LT(rel(double(p.r), double(0.25L * A)), 1e-10) << "D=" << D;
+    const RefRgba back = integratePiece(tf, 1, 0, L); // the other way round: same alpha and colour
+    EXPECT_LT(rel(double(back.a), double(A)), 1e-15);
+    EXPECT_LT(rel(double(back.g), double(0.5L * A)), 1e-10);
+  }
+}
+
+TEST(ReferenceRenderer, QuadratureNextToAZeroOfTheOpacity) {
+  // tau(s) evaluated next to the node where the opacity reaches 0 has few correct digits; the
+  // quadrature must neither chase that noise nor lose the (tiny) contribution.
+  const TransferFunction tf = testTransferFunction(0.25);
+  const RefRgba p = integratePiece(tf, 0.79999692698178704, 0.80000000000000004, 7.2029632194844281e-06);
+  const long double tauA = tf.opacityAt(0.79999692698178704) / tf.unitDistance;
+  EXPECT_NEAR(double(p.a), double(-std::expm1(-tauA * 7.2029632194844281e-06L / 2)), 1e-24);
+  EXPECT_GT(double(p.r), 0);
+  EXPECT_LT(double(p.r), double(p.a));
+}
+
+TEST(ReferenceRenderer, PieceSplitAndNodesComposeExactly) {
+  const TransferFunction tf = testTransferFunction(0.3);
+  for (double L : {1e-5, 0.2, 1.0, 7.0}) {
+    const RefRgba whole = integratePiece(tf, -0.1, 1.2, L);
+    // The same ray as two pieces meeting at s = 0.47 (not a node).
+    std::vector<RefPiece> two(2);
+    const double u = (0.47 + 0.1) / 1.3;
+    two[0] = {0, u * L, -0.1, 0.47, 0};
+    two[1] = {u * L, L, 0.47, 1.2, 1};
+    const RefRgba split = integratePieces(tf, two);
+    EXPECT_NEAR(double(whole.r), double(split.r), 1e-12);
+    EXPECT_NEAR(double(whole.g), double(split.g), 1e-12);
+    EXPECT_NEAR(double(whole.b), double(split.b), 1e-12);
+    EXPECT_NEAR(double(whole.a), double(split.a), 1e-14);
+  }
+  // Against a fine Riemann sum of the model (midpoint, 1e6 steps), opacity nodes off colour nodes.
+  const double L = 1.7;
+  const RefRgba got = integratePiece(tf, 0.05, 0.95, L);
+  long double T = 1, r = 0, g = 0, b = 0;
+  const int n = 1000000;
+  for (int i = 0; i < n; ++i) {
+    const double s = 0.05 + 0.9 * (i + 0.5) / n;
+    const long double a = -std::expm1(-(long double)tf.opacityAt(s) / tf.unitDistance * (L / n));
+    const auto c = tf.color(s);
+    r += T * c[0] * a; g += T * c[1] * a; b += T * c[2] * a;
+    T *= 1 - a;
+  }
+  EXPECT_NEAR(double(got.r), double(r), 1e-6);
+  EXPECT_NEAR(double(got.g), double(g), 1e-6);
+  EXPECT_NEAR(double(got.b), double(b), 1e-6);
+  EXPECT_NEAR(double(got.a), double(1 - T), 1e-6);
+}
+
+TEST(ReferenceRenderer, SingleTetrahedronByHand) {
+  const double p[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const std::array<double, 3> rgb{0.3, 0.6, 0.9};
+  for (bool inverted : {false, true})
+    for (double unit : {1e5, 0.25, 1e-6}) {
+      Mesh m = singleTetMesh(p, inverted ? std::vector<uint32_t>{1, 0, 2, 3} : std::vector<uint32_t>{0, 1, 2, 3});
+      const TransferFunction tf = constantTf(rgb, 0.5, unit);
+      const double tau = 0.5 / unit;
+      struct Case { Camera cam; double chord; };
+      std::vector<Case> cases = {
+          // Along -z through (0.25, 0.25): z from 0.5 down to 0.
+          {makeCamera({0.25, 0.25, 5}, {0.25, 0.25, 0}, {0, 1, 0}, true, 1, 1, 1), 0.5},
+          // Along +x through (y, z) = (0.1, 0.2): x from 0 to 0.7.
+          {makeCamera({-3, 0.1, 0.2}, {0, 0.1, 0.2}, {0, 0, 1}, true, 1, 1, 1), 0.7},
+          // Perspective, 1 pixel: from (1, 1, 1) towards (0.1, 0.1, 0.1): enters at x+y+z = 1.
+          {makeCamera({1, 1, 1}, {0.1, 0.1, 0.1}, {0, 0, 1}, false, 30, 1, 1), std::sqrt(3.0) * (1.0 / 3 - 0.0)},
+      };
+      for (const Case& c : cases) {
+        const std::vector<double> s(4, 0.4);
+        const Image im = renderReference(m, s, c.cam, tf);
+        const double A = -std::expm1(-tau * c.chord);
+        ASSERT_EQ(im.rgba.size(), 4u);
+        EXPECT_LT(rel(im.rgba[3], A), 1e-6) << "unit " << unit;
+        for (int k = 0; k < 3; ++k) EXPECT_LT(rel(im.rgba[k], rgb[size_t(k)] * A), 1e-6);
+        const Image ic = renderReferenceCells(m, {0.4}, c.cam, tf);
+        EXPECT_EQ(ic.rgba, im.rgba);
+      }
+    }
+}
+
+TEST(ReferenceRenderer, ClippingMatchesBruteForceInsideTest) {
+  // Random tetrahedra and rays: entry / exit against bisection on a barycentric inside test, and the
+  // scalar at both ends against direct barycentric interpolation.
+  uint64_t state = 12345;
+  auto rnd = [&]() { state = state * 6364136223846793005ULL + 1442695040888963407ULL; return double(state >> 11) / 9007199254740992.0; };
+  int hits = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    double p[4][3];
+    for (auto& v : p)
+      for (double& x : v) x = rnd() * 2 - 1;
+    Mesh m = singleTetMesh(p);
+    const std::vector<double> s = {rnd(), rnd(), rnd(), rnd()};
+    ReferenceScene scene(m, s, ScalarLocation::Points);
+    if (scene.zeroVolumeTets()) continue;
+    Ray ray;
+    double d[3] = {rnd() - 0.5, rnd() - 0.5, rnd() - 0.5}, n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (int k = 0; k < 3; ++k) { ray.direction[k] = d[k] / n; ray.origin[k] = -1.5 * ray.direction[k] + 0.3 * (rnd() - 0.5); }
+    ray.tMax = trial % 3 == 0 ? 1.6 : 4.0; // sometimes the ray ends inside
+    if (trial % 5 == 0) for (int k = 0; k < 3; ++k) ray.origin[k] = 0.25 * (p[0][k] + p[1][k] + p[2][k] + p[3][k]); // starts inside
+    // Barycentric coordinates by Cramer's rule.
+    auto bary = [&](const double x[3], double l[4]) {
+      auto det = [](const double a[3], const double b[3], const double c[3]) {
+        return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+      };
+      double e[3][3], q[3];
+      for (int k = 0; k < 3; ++k) { e[0][k] = p[1][k] - p[0][k]; e[1][k] = p[2][k] - p[0][k]; e[2][k] = p[3][k] - p[0][k]; q[k] = x[k] - p[0][k]; }
+      const double D = det(e[0], e[1], e[2]);
+      l[1] = det(q, e[1], e[2]) / D; l[2] = det(e[0], q, e[2]) / D; l[3] = det(e[0], e[1], q) / D;
+      l[0] = 1 - l[1] - l[2] - l[3];
+    };
+    auto at = [&](double t, double x[3]) { for (int k = 0; k < 3; ++k) x[k] = ray.origin[k] + t * ray.direction[k]; };
+    auto inside = [&](double t) {
+      double x[3], l[4];
+      at(t, x);
+      bary(x, l);
+      return l[0] >= 0 && l[1] >= 0 && l[2] >= 0 && l[3] >= 0;
+    };
+    const int N = 4000;
+    double t0 = -1, t1 = -1;
+    for (int i = 0; i <= N; ++i) {
+      const double t = ray.tMax * i / N;
+      if (inside(t)) { if (t0 < 0) t0 = t; t1 = t; }
+    }
+    const std::vector<RefPiece> ps = scene.pieces(ray);
+    if (t0 < 0) { EXPECT_TRUE(ps.empty() || ps[0].t1 - ps[0].t0 < 2 * ray.tMax / N); continue; }
+    ASSERT_EQ(ps.size(), 1u) << trial;
+    auto refine = [&](double a, double b) { // a inside status differs from b
+      const bool ia = inside(a);
+      for (int it = 0; it < 200; ++it) { const double mm = 0.5 * (a + b); (inside(mm) == ia ? a : b) = mm; }
+      return 0.5 * (a + b);
+    };
+    const double step = ray.tMax / N;
+    const double in = t0 == 0 ? 0 : refine(t0 - step, t0), out = t1 >= ray.tMax ? ray.tMax : refine(t1, t1 + step);
+    EXPECT_NEAR(ps[0].t0, in, 1e-9) << trial;
+    EXPECT_NEAR(ps[0].t1, out, 1e-9) << trial;
+    for (int e = 0; e < 2; ++e) {
+      double x[3], l[4];
+      at(e ? ps[0].t1 : ps[0].t0, x);
+      bary(x, l);
+      double want = 0;
+      for (int k = 0; k < 4; ++k) want += l[k] * s[size_t(k)];
+      EXPECT_NEAR(e ? ps[0].s1 : ps[0].s0, want, 1e-9) << trial;
+    }
+    ++hits;
+  }
+  EXPECT_GT(hits, 100);
+}
+
+TEST(ReferenceRenderer, BoxSxAlongXClosedForm) {
+  // s = x, opacity = a s, red = s: along +x, Phi(x) = k x^2 / 2 with k = a / unitDistance, and
+  //   A = 1 - exp(-k/2),  red = sqrt(pi / (2k)) erf(sqrt(k/2)) - exp(-k/2),  green = A / 2,
+  //   blue = A - red. Along -x: the same A, green = A / 2, red + blue = A.
+  for (int n : {2, 16}) {
+    const Mesh m = boxSx(n);
+    const std::vector<double> s = pointValues(m, "s");
+    ReferenceScene scene(m, s, ScalarLocation::Points);
+    for (double k : {0.01, 1.0, 6.0}) {
+      const TransferFunction tf = linearTf(0.8, 0.8 / k);
+      const double A = -std::expm1(-k / 2);
+      const double red = std::sqrt(M_PI / (2 * k)) * std::erf(std::sqrt(k / 2)) - std::exp(-k / 2);
+      for (bool aligned : {false, true})
+        for (int dir : {+1, -1}) {
+          // Generic: 24 x 24 pixels, centres at 0.5 + (i - 11.5) 0.05 (never on a face or the
+          // silhouette). Aligned: 32 x 32, centres at i / 32 (rays along faces and edges; the
+          // first row and column lie on the silhouette).
+          const int W = aligned ? 32 : 24;
+          const double c = aligned ? 31.0 / 64 : 0.5, scale = aligned ? 0.5 : 0.6;
+          const Camera cam = makeCamera({dir > 0 ? -2.0 : 3.0, c, c}, {0.5, c, c}, {0, 0, 1}, true, scale, W, W);
+          const ReferenceImage im = renderReferenceFull(scene, cam, tf);
+          int inside = 0;
+          for (int j = 0; j < W; ++j)
+            for (int i = 0; i < W; ++i) {
+              const Ray r = rayForPixel(cam, i, j);
+              const double* v = &im.rgba[4 * (size_t(j) * W + i)];
+              const bool in = r.origin[1] > 0 && r.origin[1] < 1 && r.origin[2] > 0 && r.origin[2] < 1;
+              const bool edge = r.origin[1] == 0 || r.origin[2] == 0;
+              if (edge) { // silhouette: either answer, and one segment at most
+                EXPECT_TRUE(v[3] == 0 || std::abs(v[3] - A) < 1e-10) << i << "," << j;
+                continue;
+              }
+              if (!in) { EXPECT_EQ(v[3], 0.0); continue; }
+              ++inside;
+              EXPECT_EQ(im.stats[size_t(j) * W + i].segments, 1u);
+              EXPECT_NEAR(im.stats[size_t(j) * W + i].length, 1.0, 1e-12);
+              EXPECT_NEAR(v[3], A, 1e-11) << n << " " << i << "," << j;
+              EXPECT_NEAR(v[1], A / 2, 1e-11);
+              if (dir > 0) {
+                EXPECT_NEAR(v[0], red, 1e-10) << n << " k=" << k << " " << i << "," << j;
+                EXPECT_NEAR(v[2], A - red, 1e-10);
+              } else {
+                EXPECT_NEAR(v[0] + v[2], A, 1e-10);
+                EXPECT_GT(v[0], red); // seen from the dense red end first
+              }
+            }
+          EXPECT_GT(inside, aligned ? 900 : 300);
+        }
+    }
+  }
+}
+
+TEST(ReferenceRenderer, BoxSxAnyViewClosedForm) {
+  // s = x on the box, opacity = a s, red = s. Along any ray: chord [t0, t1] by slab clipping,
+  // s(t) = s0 + g t, Phi = k (s0 t + g t^2 / 2), A = 1 - exp(-Phi(L)), green = A / 2, and
+  // red = s0 - s1 exp(-Phi(L)) + g int_0^L exp(-Phi) (integration by parts).
+  const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+  const double k = 2.5;
+  const TransferFunction tf = linearTf(0.5, 0.5 / k);
+  struct View { const char* name; Camera cam; };
+  std::vector<View> views = {
+      {"parallel oblique", makeCamera({2.5, 3.5, 4.5}, {0.5, 0.5, 0.5}, {0, 0, 1}, true, 1.0, 24, 20)},
+      {"perspective 60", makeCamera({2.2, 1.7, 1.9}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 24, 24)},
+      {"perspective inside", makeCamera({0.4, 0.55, 0.45}, {1.4, 0.85, 0.25}, {0, 0, 1}, false, 60, 24, 24)},
+      {"perspective inside along -z", makeCamera({0.5, 0.5, 0.7}, {0.5, 0.5, 0}, {0, 1, 0}, false, 60, 25, 25)},
+      {"parallel near plane cuts x=0.3", makeCamera({-1, 0.5, 0.5}, {0, 0.5, 0.5}, {0, 0, 1}, true, 0.6, 24, 24, 1.3, 10)},
+      {"perspective axis -y, odd width", makeCamera({0.5, 3, 0.5}, {0.5, 0, 0.5}, {0, 0, 1}, false, 30, 25, 25)},
+      {"perspective far plane cuts", makeCamera({0.5, 0.5, 3}, {0.5, 0.5, 0}, {0, 1, 0}, false, 40, 24, 24, 1e-3, 2.6)},
+  };
+  for (int n : {1, 4}) {
+    const Mesh m = boxSx(n);
+    ReferenceScene scene(m, pointValues(m, "s"), ScalarLocation::Points);
+    for (const View& v : views) {
+      const ReferenceImage im = renderReferenceFull(scene, v.cam, tf);
+      int inside = 0;
+      for (int j = 0; j < v.cam.height; ++j)
+        for (int i = 0; i < v.cam.width; ++i) {
+          const Ray r = rayForPixel(v.cam, i, j);
+          const size_t pix = size_t(j) * v.cam.width + i;
+          double t0, t1;
+          if (!slabClip(r, lo, hi, t0, t1)) { EXPECT_EQ(im.rgba[4 * pix + 3], 0.0) << v.name; continue; }
+          ++inside;
+          const double L = t1 - t0, s0 = r.origin[0] + t0 * r.direction[0], g = r.direction[0], s1 = s0 + g * L;
+          const long double phiL = k * (s0 * L + g * L * L / 2);
+          const double A = double(-std::expm1(-phiL));
+          const double red = double(s0 - s1 * std::exp(-phiL) + g * gaussianIntegral(k * s0, k * g / 2, L));
+          EXPECT_NEAR(im.stats[pix].length, L, 1e-12) << v.name << " " << i << "," << j;
+          EXPECT_EQ(im.stats[pix].segments, 1u) << v.name;
+          EXPECT_NEAR(im.rgba[4 * pix + 3], A, 1e-11) << v.name << " " << i << "," << j;
+          EXPECT_NEAR(im.rgba[4 * pix + 1], A / 2, 1e-11) << v.name;
+          EXPECT_NEAR(im.rgba[4 * pix + 0], red, 1e-9) << v.name << " " << i << "," << j;
+          EXPECT_NEAR(im.rgba[4 * pix + 0] + im.rgba[4 * pix + 2], A, 1e-11) << v.name;
+        }
+      EXPECT_GT(inside, 40) << v.name;
+    }
+  }
+}
+
+TEST(ReferenceRenderer, PixelAlignedRaysCountEveryPieceOnce) {
+  // Rays through vertices and along edges and faces (exact dyadic arithmetic): the pieces of every
+  // ray tile its chord exactly once. The chord is 1 (the lattice depth) for every pixel.
+  for (int axis = 0; axis < 3; ++axis) {
+    const AlignedLattice al = pixelAlignedLattice(axis);
+    ReferenceScene scene(al.mesh, pointValues(al.mesh, "s"), ScalarLocation::Points);
+    for (int j = 0; j < al.camera.height; ++j)
+      for (int i = 0; i < al.camera.width; ++i) {
+        const Ray r = rayForPixel(al.camera, i, j);
+        const std::vector<RefPiece> ps = scene.pieces(r);
+        double len = 0, end = ps.empty() ? -1 : ps[0].t0;
+        for (const RefPiece& p : ps) {
+          EXPECT_EQ(p.t0, end) << "gap or overlap at pixel " << i << "," << j; // exact arithmetic
+          end = p.t1;
+          len += p.t1 - p.t0;
+        }
+        EXPECT_EQ(len, 1.0) << "axis " << axis << " pixel " << i << "," << j;
+        // The scalar is continuous from piece to piece.
+        for (size_t q = 1; q < ps.size(); ++q) EXPECT_NEAR(ps[q].s0, ps[q - 1].s1, 1e-12);
+      }
+  }
+}
+
+TEST(ReferenceRenderer, NonConvexChordsAndSegments) {
+  // Along z with generic pixel centres: the in-mesh length and the number of segments of each ray
+  // follow from which cells of the ray's column exist.
+  struct Shape { const char* name; Mesh mesh; int n; std::function<bool(int, int, int)> keep; };
+  const int a8 = 3, b8 = 5;
+  std::vector<Shape> shapes;
+  shapes.push_back({"tunnel", boxWithTunnel(8), 8, [=](int i, int j, int) { return !(i >= a8 && i < b8 && j >= a8 && j < b8); }});
+  shapes.push_back({"cavity", boxWithCavity(8), 8, [=](int i, int j, int k) {
+                      return !(i >= a8 && i < b8 && j >= a8 && j < b8 && k >= a8 && k < b8); }});
+  shapes.push_back({"shells", nestedShells(10), 10, [](int i, int j, int k) {
+                      const int layer = std::min({i, j, k, 9 - i, 9 - j, 9 - k});
+                      return layer == 0 || layer == 2; }});
+  for (const Shape& sh : shapes) {
+    ReferenceScene scene(sh.mesh, pointValues(sh.mesh, "s"), ScalarLocation::Points);
+    int multi = 0; // rays with several segments
+    for (int axis : {2, 0}) {
+      std::array<double, 3> eye{0.5, 0.5, 0.5}, focal{0.5, 0.5, 0.5};
+      eye[size_t(axis)] = 3;
+      focal[size_t(axis)] = 0;
+      const Camera cam = makeCamera(eye, focal, axis == 2 ? std::array<double, 3>{0, 1, 0} : std::array<double, 3>{0, 0, 1},
+                                    true, 0.5 * 1.02, 28, 28);
+      const ReferenceImage im = renderReferenceFull(scene, cam, testTransferFunction());
+      for (int j = 0; j < cam.height; ++j)
+        for (int i = 0; i < cam.width; ++i) {
+          const Ray r = rayForPixel(cam, i, j);
+          const int u = axis == 2 ? 0 : 1, v = axis == 2 ? 1 : 2; // lateral axes
+          const double x = r.origin[u], y = r.origin[v];
+          if (x <= 0 || x >= 1 || y <= 0 || y >= 1) continue;
+          const int ci = int(x * sh.n), cj = int(y * sh.n);
+          double len = 0;
+          uint32_t segs = 0;
+          bool prev = false;
+          for (int c = sh.n - 1; c >= 0; --c) { // front to back (the camera is on the + side)
+            int cell[3];
+            cell[u] = ci; cell[v] = cj; cell[axis] = c;
+            const bool kept = sh.keep(cell[0], cell[1], cell[2]);
+            if (kept) len += 1.0 / sh.n;
+            if (kept && !prev) ++segs;
+            prev = kept;
+          }
+          const auto& st = im.stats[size_t(j) * cam.width + i];
+          EXPECT_NEAR(st.length, len, 1e-12) << sh.name << " axis " << axis << " " << i << "," << j;
+          EXPECT_EQ(st.segments, segs) << sh.name << " axis " << axis << " " << i << "," << j;
+          if (segs > 1) ++multi;
+        }
+    }
+    EXPECT_GT(multi, 0) << sh.name;
+  }
+}
+
+TEST(ReferenceRenderer, BadTetrahedraChangeNothingForALinearField) {
+  BadTetInfo info;
+  const Mesh bad = badTetBox(&info);
+  size_t inverted = 0;
+  EXPECT_NEAR(totalVolume(bad, &inverted), 1.0, 1e-12); // the pieces tile the box: no overlaps
+  EXPECT_GE(info.flat, 4u);
+  EXPECT_EQ(info.sliver, 1u);
+  EXPECT_GT(info.needle, 0u);
+  EXPECT_GT(info.thinSlab, 0u);
+  ReferenceScene scene(bad, pointValues(bad, "s"), ScalarLocation::Points);
+  EXPECT_EQ(scene.zeroVolumeTets(), info.flat + info.repeated);
+  EXPECT_GT(scene.invertedTets(), 0u);
+  LatticeSpec plainSpec;
+  plainSpec.xs = plainSpec.ys = plainSpec.zs = uniformAxis(0, 1, 4);
+  Mesh plain = axisLattice(plainSpec);
+  addPointScalar(plain, "s", badTetField);
+  ReferenceScene plainScene(plain, pointValues(plain, "s"), ScalarLocation::Points);
+  const TransferFunction tf = testTransferFunction(0.2);
+  const std::vector<Camera> cams = {
+      makeCamera({2.3, -1.4, 1.8}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 32, 32),
+      // Along x with pixel centres on the planes z = k / 8 and y = k / 8: rays in the planes of
+      // the flat fillers (z = 0.25, 0.5) and along the thin slabs' faces (y = 0.5).
+      makeCamera({3, 0.5 - 1.0 / 16, 0.5 - 1.0 / 16}, {0, 0.5 - 1.0 / 16, 0.5 - 1.0 / 16}, {0, 0, 1}, true, 0.5, 8, 8),
+      makeCamera({0.43, 0.57, 4}, {0.43, 0.57, 0}, {0, 1, 0}, true, 0.45, 32, 32),
+      makeCamera({0.5001, 0.5001, 0.52}, {0.9, 0.1, 0.3}, {0, 0, 1}, false, 60, 32, 32), // inside, near the needles
+  };
+  for (const Camera& cam : cams) {
+    const ReferenceImage a = renderReferenceFull(scene, cam, tf), b = renderReferenceFull(plainScene, cam, tf);
+    double worst = 0;
+    for (size_t q = 0; q < a.rgba.size(); ++q) worst = std::max(worst, std::abs(a.rgba[q] - b.rgba[q]));
+    EXPECT_LT(worst, 1e-9);
+  }
+}
+
+TEST(ReferenceRenderer, InvertedOrderAndStreamedMeshGiveTheSameImage) {
+  const Mesh m = boxWithTunnel(8);
+  const std::vector<double> s = pointValues(m, "s");
+  const Camera cam = makeCamera({2.1, 1.3, 2.7}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 45, 32, 32);
+  const TransferFunction tf = testTransferFunction();
+  const ReferenceImage base = renderReferenceFull(ReferenceScene(m, s, ScalarLocation::Points), cam, tf);
+  Mesh flipped = m;
+  for (size_t t = 0; t < flipped.tetCount(); ++t) std::swap(flipped.tets[4 * t + 2], flipped.tets[4 * t + 3]);
+  ReferenceScene scene(m, s, ScalarLocation::Points), flippedScene(flipped, s, ScalarLocation::Points);
+  EXPECT_EQ(flippedScene.invertedTets() + scene.invertedTets(), m.tetCount());
+  const ReferenceImage flippedImage = renderReferenceFull(flippedScene, cam, tf);
+  double worstFlip = 0;
+  for (size_t q = 0; q < base.rgba.size(); ++q) worstFlip = std::max(worstFlip, std::abs(base.rgba[q] - flippedImage.rgba[q]));
+  EXPECT_LT(worstFlip, 1e-13);
+  // Through the codec: the stream's tetrahedra, positions and values give the same image.
+  std::vector<uint8_t> bytes;
+  EncoderOptions eo;
+  eo.keepOriginalOrder = false;
+  ASSERT_TRUE(encode(m, eo, bytes).isOk());
+  TetStream ts;
+  StreamOptions so;
+  so.pointArrays = {"s"};
+  ASSERT_TRUE(ts.open(bytes.data(), bytes.size(), so).isOk());
+  Mesh streamed;
+  streamed.points.type = ScalarType::Float64;
+  streamed.points.components = 3;
+  StreamTet t;
+  while (ts.next(t)) streamed.tets.insert(streamed.tets.end(), t.v, t.v + 4);
+  ASSERT_TRUE(ts.status().isOk()) << ts.status().message();
+  std::vector<double> ss(ts.vertexCount());
+  streamed.points.bytes.resize(size_t(ts.vertexCount()) * 24);
+  for (uint32_t v = 0; v < ts.vertexCount(); ++v) {
+    double xyz[3];
+    ts.position(v, xyz);
+    std::memcpy(&streamed.points.bytes[size_t(v) * 24], xyz, 24);
+    ss[v] = ts.pointValue(0, v);
+  }
+  EXPECT_EQ(streamed.tetCount(), m.tetCount());
+  const ReferenceImage viaStream = renderReferenceFull(ReferenceScene(streamed, ss, ScalarLocation::Points), cam, tf);
+  double worst = 0;
+  for (size_t q = 0; q < base.rgba.size(); ++q) worst = std::max(worst, std::abs(base.rgba[q] - viaStream.rgba[q]));
+  EXPECT_LT(worst, 1e-12);
+}
+
+TEST(ReferenceRenderer, LargeOffsetsChangeNothing) {
+  const TransferFunction tf = testTransferFunction(0.1);
+  const Mesh m0 = offsetLattice(0);
+  ReferenceScene s0(m0, pointValues(m0, "s"), ScalarLocation::Points);
+  // Dyadic cameras, so that adding the offset changes no direction.
+  const std::vector<Camera> cams = {
+      makeCamera({1.5, -0.75, 1.25}, {0.25, 0.25, 0.25}, {0, 0, 1}, false, 60, 32, 32),
+      makeCamera({0.25 + 2, 0.25 + 1, 0.25 + 1.5}, {0.25, 0.25, 0.25}, {0, 0, 1}, true, 0.375, 32, 32),
+  };
+  for (double offset : {1e6, 1e9}) {
+    const Mesh m = offsetLattice(offset);
+    ReferenceScene s(m, pointValues(m, "s"), ScalarLocation::Points);
+    for (const Camera& c : cams) {
+      const ReferenceImage a = renderReferenceFull(s0, c, tf);
+      const ReferenceImage b = renderReferenceFull(s, translateCamera(c, {offset, offset, offset}), tf);
+      double worst = 0;
+      for (size_t q = 0; q < a.rgba.size(); ++q) worst = std::max(worst, std::abs(a.rgba[q] - b.rgba[q]));
+      EXPECT_LT(worst, offset > 1e8 ? 1e-4 : 1e-7) << "offset " << offset;
+      std::printf("[reference] offset %.0e: max |image - un-offset image| = %.3g\n", offset, worst);
+    }
+  }
+}
+
+TEST(ReferenceRenderer, BinningMatchesBruteForceAndEnvelopeBracketsSilhouettes) {
+  const Mesh m = nestedShells(10);
+  ReferenceScene scene(m, pointValues(m, "s"), ScalarLocation::Points);
+  const TransferFunction tf = testTransferFunction();
+  ReferenceOptions all;
+  all.binning = false;
+  for (const Camera& cam : {makeCamera({2.4, 1.1, -1.3}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 20, 16),
+                            makeCamera({0.31, 0.52, 0.48}, {0.8, 0.9, 0.1}, {0, 0, 1}, false, 60, 20, 20),
+                            makeCamera({0.5, 0.5, 3}, {0.5, 0.5, 0}, {0, 1, 0}, true, 0.7, 18, 18)}) {
+    EXPECT_EQ(renderReferenceFull(scene, cam, tf).rgba, renderReferenceFull(scene, cam, tf, all).rgba);
+  }
+  // Pixel centres on the walls x = 0.1 k (silhouettes of the shells): the envelope is wide there
+  // and both sides are in it; elsewhere it is tight.
+  const Camera cam = makeCamera({0.45, 0.45, 3}, {0.45, 0.45, 0}, {0, 1, 0}, true, 0.5, 10, 10);
+  ReferenceOptions env;
+  env.envelopeShift = envelopeShift(cam);
+  const ReferenceImage im = renderReferenceFull(scene, cam, tf, env);
+  int wide = 0;
+  for (size_t q = 0; q < im.rgba.size(); ++q) {
+    EXPECT_LE(im.lo[q], im.rgba[q]);
+    EXPECT_GE(im.hi[q], im.rgba[q]);
+    if (im.hi[q] - im.lo[q] > 1e-3) ++wide;
+  }
+  EXPECT_GT(wide, 0);
+}
+
+TEST(ImageCompare, FiguresAndWriters) {
+  Image a, b;
+  a.width = b.width = 4;
+  a.height = b.height = 2;
+  a.rgba.assign(32, 0.5f);
+  b = a;
+  ImageErrors e = compareImages(a, b);
+  EXPECT_EQ(e.maxAbsAll, 0);
+  EXPECT_EQ(e.rms, 0);
+  EXPECT_TRUE(std::isinf(e.psnr));
+  b.rgba[5] = 0.5f + 2.0f / 255; // pixel 1, green
+  b.rgba[30] = NAN;              // pixel 7, blue
+  e = compareImages(b, a);
+  EXPECT_EQ(e.nonFinite, 1u);
+  EXPECT_NEAR(e.maxAbs[1], 2.0 / 255, 1e-7);
+  EXPECT_TRUE(std::isinf(e.maxAbs[2]));
+  EXPECT_NEAR(e.shareOff, 2.0 / 8, 1e-12);
+  EXPECT_NEAR(e.rms, 2.0 / 255 / std::sqrt(31.0), 1e-7);
+  EXPECT_EQ(countNonFinite(b), 1u);
+  std::vector<double> lo(32, 0.4), hi(32, 0.6);
+  EXPECT_EQ(compareToRange(a, lo, hi).maxAbsAll, 0);
+  const std::string dir = ::testing::TempDir();
+  EXPECT_TRUE(writePPM(dir + "gatun_compare.ppm", a));
+  EXPECT_TRUE(writePFM(dir + "gatun_compare.pfm", a));
+  EXPECT_TRUE(writePFM(dir + "gatun_compare_alpha.pfm", differenceImage(a, b), true));
+  FILE* f = std::fopen((dir + "gatun_compare.pfm").c_str(), "rb");
+  ASSERT_TRUE(f);
+  std::fseek(f, 0, SEEK_END);
+  EXPECT_EQ(std::ftell(f), long(std::string("PF\n4 2\n-1.0\n").size() + 8 * 3 * 4));
+  std::fclose(f);
+}
