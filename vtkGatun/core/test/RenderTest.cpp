@@ -1,6 +1,10 @@
-// Renderer tests, part 1: ReferenceRenderer.* / ImageCompare.*: the float64 oracle
-// (ReferenceRenderer.h) checked against closed forms and hand values, and the comparison tools;
-// they need no engine.
+// Renderer tests. Two groups:
+//  * ReferenceRenderer.* / ImageCompare.*: the float64 oracle (ReferenceRenderer.h) checked against
+//    closed forms and hand values, and the comparison tools; they need no engine.
+//  * RenderStream.*: gatun::renderStream (both integrators) against the oracle on the hard cases
+//    of RenderMeshes.h. Built when a gatun_core source defines renderStream (CMake option
+//    GATUN_RENDER_ENGINE_TESTS=AUTO, the default); otherwise one skipped placeholder test.
+// Set GATUN_RENDER_TEST_DUMP=<dir> to write PPM / PFM images of every engine comparison.
 #include "ImageCompare.h"
 #include "ReferenceRenderer.h"
 #include "RenderMeshes.h"
@@ -624,3 +628,326 @@ TEST(ImageCompare, FiguresAndWriters) {
   EXPECT_EQ(std::ftell(f), long(std::string("PF\n4 2\n-1.0\n").size() + 8 * 3 * 4));
   std::fclose(f);
 }
+
+// =============================================================================================
+// The engine against the oracle.
+
+#ifdef GATUN_HAVE_RENDER_ENGINE
+
+namespace {
+
+std::vector<uint8_t> encodeMesh(const Mesh& m) {
+  std::vector<uint8_t> bytes;
+  EncoderOptions o;
+  o.keepOriginalOrder = false;
+  o.tryGenericCompressors = false;
+  const Status s = encode(m, o, bytes);
+  EXPECT_TRUE(s.isOk()) << s.message();
+  return bytes;
+}
+
+struct EngineRun {
+  Status status;
+  Image image;
+  RenderCounters counters;
+  double seconds = 0;
+};
+
+EngineRun runEngine(const std::vector<uint8_t>& bytes, const std::string& array, bool cell, const Camera& cam,
+                    const TransferFunction& tf, Integrator integrator, double step) {
+  EngineRun run;
+  TetStream stream;
+  StreamOptions so;
+  (cell ? so.cellArrays : so.pointArrays) = {array};
+  run.status = stream.open(bytes.data(), bytes.size(), so);
+  if (!run.status.isOk()) return run;
+  ScalarSelection sel;
+  sel.cellData = cell;
+  sel.which = 0;
+  sel.component = 0;
+  RenderOptions ro;
+  ro.integrator = integrator;
+  ro.sampleDistance = step;
+  ro.threads = 2;
+  const auto t0 = std::chrono::steady_clock::now();
+  run.status = renderStream(stream, sel, cam, tf, ro, run.image, &run.counters);
+  run.seconds = elapsed(t0);
+  return run;
+}
+
+// A prepared scene: mesh, its bytes, and the oracle's scene, for one scalar array.
+struct Case {
+  std::string name;
+  Mesh mesh;
+  bool cell = false;
+  std::vector<uint8_t> bytes;
+  std::unique_ptr<ReferenceScene> scene;
+  double gradient = 0; // max |grad s| (point scalars)
+};
+
+Case prepare(const std::string& name, Mesh mesh, bool cell = false) {
+  Case c;
+  c.name = name;
+  c.cell = cell;
+  c.mesh = std::move(mesh);
+  c.bytes = encodeMesh(c.mesh);
+  const std::vector<double> v = cell ? cellValues(c.mesh, "c") : pointValues(c.mesh, "s");
+  c.scene.reset(new ReferenceScene(c.mesh, v, cell ? ScalarLocation::Cells : ScalarLocation::Points));
+  if (!cell) c.gradient = maxGradient(c.mesh, v);
+  return c;
+}
+
+// Bounds on the transfer function: max attenuation, max |d tau / ds|, max colour, max |dc / ds|.
+struct TfBounds { double tauMax = 0, tauSlope = 0, cMax = 0, cSlope = 0; };
+TfBounds tfBounds(const TransferFunction& tf) {
+  TfBounds b;
+  for (size_t i = 0; i < tf.opacity.size(); ++i) {
+    b.tauMax = std::max(b.tauMax, tf.opacity[i] / tf.unitDistance);
+    if (i) b.tauSlope = std::max(b.tauSlope, std::abs(tf.opacity[i] - tf.opacity[i - 1]) / (tf.opacityX[i] - tf.opacityX[i - 1]) / tf.unitDistance);
+  }
+  for (size_t i = 0; i < tf.colorRGB.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      b.cMax = std::max(b.cMax, tf.colorRGB[i][size_t(c)]);
+      if (i) b.cSlope = std::max(b.cSlope, std::abs(tf.colorRGB[i][size_t(c)] - tf.colorRGB[i - 1][size_t(c)]) / (tf.colorX[i] - tf.colorX[i - 1]));
+    }
+  return b;
+}
+
+// A bound on |sampled - exact| for one pixel, from the step h alone. The sampled model is exact for
+// attenuation and colour constant over each step, so its error is that of replacing tau and c tau
+// by step functions: delta = int |tau - tau_h| <= h (2 TV(tau) + 4 m tau_max) over m segments
+// (TV doubled and 4 end effects per segment, whatever the sample placement); then
+// |dA| <= delta and |dC| <= int |c tau - (c tau)_h| + delta e^delta.
+std::array<double, 2> sampledBound(const TfBounds& b, double h, const Case& c, const ReferencePixelStats& st) {
+  const double m = st.segments;
+  const double tvTau = c.cell ? st.pieces * b.tauMax : b.tauSlope * c.gradient * st.length;
+  const double tvG = c.cell ? st.pieces * b.tauMax * b.cMax : (b.cSlope * b.tauMax + b.cMax * b.tauSlope) * c.gradient * st.length;
+  const double delta = h * (2 * tvTau + 4 * m * b.tauMax);
+  const double eg = h * (2 * tvG + 4 * m * b.tauMax * b.cMax);
+  return {eg + delta * std::exp(std::min(delta, 50.0)), delta};
+}
+
+void dump(const std::string& tag, const Image& engine, const ReferenceImage& ref) {
+  const char* dir = std::getenv("GATUN_RENDER_TEST_DUMP");
+  if (!dir || !*dir) return;
+  std::string base = std::string(dir) + "/";
+  for (char ch : tag) base += std::isalnum((unsigned char)ch) ? ch : '_';
+  const Image r = ref.toImage();
+  writePPM(base + "_engine.ppm", engine);
+  writePPM(base + "_reference.ppm", r);
+  writePFM(base + "_engine.pfm", engine);
+  writePFM(base + "_reference.pfm", r);
+  writePPM(base + "_diff_x64.ppm", differenceImage(engine, r), 64);
+}
+
+struct CheckOptions {
+  bool envelope = false;      // pixel centres on silhouettes: compare against the envelope
+  double sampleStep = 0;      // Sampled step in world units (0: 1/512)
+  double exactMax = kLevel, exactRms = 0.25 * kLevel;
+  double relative = 0;        // > 0: also require max error <= relative x max |reference|
+};
+
+// Renders one view with the oracle and both integrators; prints and checks the figures.
+void checkView(const Case& c, const std::string& view, const Camera& cam, const TransferFunction& tf,
+               const CheckOptions& opt = {}) {
+  const std::string tag = c.name + (c.cell ? " [cell]" : "") + " / " + view;
+  SCOPED_TRACE(tag);
+  ReferenceOptions ro;
+  if (opt.envelope) ro.envelopeShift = envelopeShift(cam);
+  const auto t0 = std::chrono::steady_clock::now();
+  const ReferenceImage ref = renderReferenceFull(*c.scene, cam, tf, ro);
+  const double refSeconds = elapsed(t0);
+  double refMax = 0;
+  for (double v : ref.rgba) refMax = std::max(refMax, std::abs(v));
+  for (Integrator integ : {Integrator::Exact, Integrator::Sampled}) {
+    const bool exact = integ == Integrator::Exact;
+    const double step = opt.sampleStep > 0 ? opt.sampleStep : 1.0 / 512;
+    const EngineRun run = runEngine(c.bytes, c.cell ? "c" : "s", c.cell, cam, tf, integ, exact ? 0 : step);
+    ASSERT_TRUE(run.status.isOk()) << run.status.message();
+    ASSERT_EQ(run.image.width, cam.width);
+    ASSERT_EQ(run.image.height, cam.height);
+    EXPECT_EQ(countNonFinite(run.image), 0u);
+    const ImageErrors e = opt.envelope ? compareToRange(run.image, ref.lo, ref.hi) : compareImages(run.image, ref.rgba);
+    const RenderCounters& k = run.counters;
+    std::printf("[render] %-58s %-7s %s | tets %llu touched %llu skipped %llu forced %llu peak live %llu | %.3fs (ref %.2fs)\n",
+                tag.c_str(), exact ? "exact" : "sampled", e.levels().c_str(), (unsigned long long)k.tetsDecoded,
+                (unsigned long long)k.tetsTouched, (unsigned long long)k.tetsSkipped, (unsigned long long)k.tetsForced,
+                (unsigned long long)k.peakLiveTets, run.seconds, refSeconds);
+    // Counters.
+    EXPECT_EQ(k.tetsDecoded, c.mesh.tetCount());
+    EXPECT_EQ(k.tetsTouched + k.tetsSkipped, k.tetsDecoded);
+    if (c.mesh.tetCount() > 500) {
+      EXPECT_LT(k.peakLiveTets, k.tetsDecoded) << "tetrahedra are not freed early";
+    }
+    if (exact) {
+      EXPECT_LE(e.maxAbsAll, opt.exactMax) << e.str();
+      EXPECT_LE(e.rms, opt.exactRms) << e.str();
+      if (opt.relative > 0) {
+        EXPECT_LE(e.maxAbsAll, opt.relative * refMax) << e.str() << " reference max " << refMax;
+      }
+      if (e.maxAbsAll > opt.exactMax || e.rms > opt.exactRms) dump(tag + " exact", run.image, ref);
+    } else {
+      const TfBounds b = tfBounds(tf);
+      const std::vector<double>& lo = opt.envelope ? ref.lo : ref.rgba;
+      const std::vector<double>& hi = opt.envelope ? ref.hi : ref.rgba;
+      int over = 0, worstI = -1, worstJ = -1;
+      double worstRatio = 0;
+      for (int j = 0; j < cam.height; ++j)
+        for (int i = 0; i < cam.width; ++i) {
+          const size_t pix = size_t(j) * cam.width + i;
+          const std::array<double, 2> bound = sampledBound(b, step, c, ref.stats[pix]);
+          for (int ch = 0; ch < 4; ++ch) {
+            const double v = run.image.rgba[4 * pix + ch];
+            const double err = v < lo[4 * pix + ch] ? lo[4 * pix + ch] - v : std::max(0.0, v - hi[4 * pix + ch]);
+            const double allowed = (ch < 3 ? bound[0] : bound[1]) + 1e-6;
+            if (!(err <= allowed)) ++over;
+            if (err / allowed > worstRatio) { worstRatio = err / allowed; worstI = i; worstJ = j; }
+          }
+        }
+      std::printf("[render] %-58s sampled step %.4g: worst error / step bound = %.3g at (%d,%d)\n", tag.c_str(), step,
+                  worstRatio, worstI, worstJ);
+      EXPECT_EQ(over, 0) << "sampled errors beyond the step bound; " << e.str();
+      if (over) dump(tag + " sampled", run.image, ref);
+    }
+  }
+}
+
+const TransferFunction kTf = testTransferFunction(0.25);
+
+} // namespace
+
+TEST(RenderStream, BoxSxViews) {
+  for (int n : {2, 16}) {
+    const Case c = prepare("box s=x n=" + std::to_string(n), boxSx(n));
+    // Pixel centres avoid the silhouettes (see BoxSxAlongXClosedForm); 64 x 64.
+    checkView(c, "parallel along -x", makeCamera({3, 0.5, 0.5}, {0, 0.5, 0.5}, {0, 0, 1}, true, 0.75, 64, 64), kTf);
+    checkView(c, "parallel along +z", makeCamera({0.5, 0.5, -3}, {0.5, 0.5, 0}, {0, 1, 0}, true, 0.75, 64, 64), kTf);
+    checkView(c, "parallel oblique", makeCamera({2.5, 3.5, 4.5}, {0.5, 0.5, 0.5}, {0, 0, 1}, true, 1.0, 64, 48), kTf);
+    checkView(c, "perspective 60 oblique", makeCamera({2.2, 1.7, 1.9}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 64, 64), kTf);
+    checkView(c, "perspective 30 along -y", makeCamera({0.5, 3.2, 0.5}, {0.5, 0, 0.5}, {0, 0, 1}, false, 30, 63, 63), kTf);
+  }
+}
+
+TEST(RenderStream, PixelAlignedLattice) {
+  for (int axis = 0; axis < 3; ++axis) {
+    const AlignedLattice al = pixelAlignedLattice(axis);
+    const Case c = prepare(std::string("pixel-aligned lattice along ") + "xyz"[axis], al.mesh);
+    checkView(c, "rays through vertices, edges, faces", al.camera, kTf);
+  }
+}
+
+TEST(RenderStream, NonConvexShapes) {
+  const Case cases[] = {prepare("tunnel", boxWithTunnel(8)), prepare("cavity", boxWithCavity(8)),
+                        prepare("nested shells", nestedShells(10))};
+  for (const Case& c : cases) {
+    checkView(c, "perspective 60 oblique", makeCamera({2.4, 1.1, -1.3}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 64, 64), kTf);
+    checkView(c, "parallel along -z", makeCamera({0.5, 0.5, 3}, {0.5, 0.5, 0}, {0, 1, 0}, true, 0.51, 64, 64), kTf);
+    checkView(c, "parallel along -x", makeCamera({3, 0.5, 0.5}, {0, 0.5, 0.5}, {0, 0, 1}, true, 0.51, 64, 64), kTf);
+    CheckOptions env;
+    env.envelope = true;
+    // Pixel centres at i / 32: on every wall of the tunnel, cavity and shells (silhouettes).
+    checkView(c, "parallel along -z, walls on pixel centres",
+              makeCamera({31.0 / 64, 31.0 / 64, 3}, {31.0 / 64, 31.0 / 64, 0}, {0, 1, 0}, true, 0.5, 32, 32), kTf, env);
+  }
+}
+
+TEST(RenderStream, BadTetrahedra) {
+  BadTetInfo info;
+  const Case c = prepare("slivers, needles, flat, inverted", badTetBox(&info));
+  checkView(c, "perspective 60 oblique", makeCamera({2.3, -1.4, 1.8}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 64, 64), kTf);
+  CheckOptions env; // the first pixel row and column lie on the silhouette
+  env.envelope = true;
+  checkView(c, "parallel along -x, rays in filler planes",
+            makeCamera({3, 0.5 - 1.0 / 32, 0.5 - 1.0 / 32}, {0, 0.5 - 1.0 / 32, 0.5 - 1.0 / 32}, {0, 0, 1}, true, 0.5, 16, 16),
+            kTf, env);
+  checkView(c, "parallel along -z", makeCamera({0.43, 0.57, 4}, {0.43, 0.57, 0}, {0, 1, 0}, true, 0.45, 64, 64), kTf);
+}
+
+TEST(RenderStream, LargeOffsets) {
+  const TransferFunction tf = testTransferFunction(0.1);
+  const Case base = prepare("offset 0", offsetLattice(0));
+  const std::vector<std::pair<std::string, Camera>> cams = {
+      {"perspective 60", makeCamera({1.5, -0.75, 1.25}, {0.25, 0.25, 0.25}, {0, 0, 1}, false, 60, 64, 64)},
+      {"parallel oblique", makeCamera({2.25, 1.25, 1.75}, {0.25, 0.25, 0.25}, {0, 0, 1}, true, 0.375, 64, 64)},
+  };
+  for (const auto& v : cams) {
+    checkView(base, v.first, v.second, tf);
+    const EngineRun ref0 = runEngine(base.bytes, "s", false, v.second, tf, Integrator::Exact, 0);
+    for (double offset : {1e6, 1e9}) {
+      char name[64];
+      std::snprintf(name, sizeof name, "offset %.0e", offset);
+      const Case c = prepare(name, offsetLattice(offset));
+      const Camera cam = translateCamera(v.second, {offset, offset, offset});
+      checkView(c, v.first, cam, tf);
+      const EngineRun run = runEngine(c.bytes, "s", false, cam, tf, Integrator::Exact, 0);
+      ASSERT_TRUE(run.status.isOk() && ref0.status.isOk());
+      const ImageErrors e = compareImages(run.image, ref0.image);
+      std::printf("[render] %-58s exact   vs un-offset engine image: %s\n", (std::string(name) + " / " + v.first).c_str(),
+                  e.levels().c_str());
+      EXPECT_LE(e.maxAbsAll, kLevel) << e.str();
+    }
+  }
+}
+
+TEST(RenderStream, CameraInsideAndNearPlaneCut) {
+  const Case box = prepare("box s=x n=8", boxSx(8));
+  checkView(box, "perspective 60 inside", makeCamera({0.4, 0.55, 0.45}, {1.4, 0.85, 0.25}, {0, 0, 1}, false, 60, 64, 64), kTf);
+  checkView(box, "perspective 60 inside along -z", makeCamera({0.5, 0.5, 0.7}, {0.5, 0.5, 0}, {0, 1, 0}, false, 60, 63, 63), kTf);
+  checkView(box, "parallel, near plane cuts at x=0.3",
+            makeCamera({-1, 0.5, 0.5}, {0, 0.5, 0.5}, {0, 0, 1}, true, 0.6, 64, 64, 1.3, 10), kTf);
+  checkView(box, "perspective 50, near plane cuts",
+            makeCamera({2.2, 1.7, 1.9}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 50, 64, 64, 2.3, 10), kTf);
+  checkView(box, "perspective 40, far plane cuts",
+            makeCamera({0.5, 0.5, 3}, {0.5, 0.5, 0}, {0, 1, 0}, false, 40, 64, 64, 1e-3, 2.6), kTf);
+  const Case bad = prepare("slivers, needles, flat, inverted", badTetBox());
+  checkView(bad, "perspective 60 inside near the needles",
+            makeCamera({0.5001, 0.5001, 0.52}, {0.9, 0.1, 0.3}, {0, 0, 1}, false, 60, 48, 48), kTf);
+  const Case shells = prepare("nested shells", nestedShells(10));
+  checkView(shells, "perspective 60 from the central cavity",
+            makeCamera({0.47, 0.52, 0.49}, {0.1, 0.9, 0.8}, {0, 0, 1}, false, 60, 64, 64), kTf);
+  checkView(shells, "perspective 60 from the gap between shells",
+            makeCamera({0.15, 0.5, 0.5}, {0.9, 0.6, 0.45}, {0, 0, 1}, false, 60, 64, 64), kTf);
+}
+
+TEST(RenderStream, OpticalDepthRange) {
+  // Per-segment optical depth about 0.4 / unitDistance: from 1e-6 to 1e7.
+  const Case c = prepare("box s=x n=4", boxSx(4));
+  const Camera cam = makeCamera({2.2, 1.7, 1.9}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 48, 48);
+  for (double unit : {4e5, 4e3, 40.0, 0.4, 4e-3, 4e-5, 4e-8}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "depth ~%.0e per segment", 0.4 / unit);
+    CheckOptions o;
+    if (unit > 1) o.relative = 1e-3; // tiny depths: the image is tiny, so also a relative bound
+    checkView(c, name, cam, testTransferFunction(unit), o);
+  }
+}
+
+TEST(RenderStream, OpacityNodesOffColourNodes) {
+  // Narrow opacity spikes between colour nodes: ignoring opacity nodes (VTK 9.1) costs 30+ levels.
+  TransferFunction tf;
+  tf.colorX = {0, 1};
+  tf.colorRGB = {{1, 0.2, 0}, {0, 0.4, 1}};
+  tf.opacityX = {0, 0.2, 0.22, 0.24, 0.6, 0.61, 0.62, 1};
+  tf.opacity = {0, 0, 1, 0, 0, 0.9, 0, 0};
+  tf.unitDistance = 0.02;
+  const Case c = prepare("box s=x n=2", boxSx(2));
+  checkView(c, "perspective 60 oblique", makeCamera({2.2, 1.7, 1.9}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 64, 64), tf);
+  checkView(c, "parallel along -x", makeCamera({3, 0.5, 0.5}, {0, 0.5, 0.5}, {0, 0, 1}, true, 0.75, 64, 64), tf);
+}
+
+TEST(RenderStream, CellScalars) {
+  const Case cases[] = {prepare("box c=x n=8", boxSx(8), true), prepare("nested shells", nestedShells(10), true)};
+  for (const Case& c : cases) {
+    checkView(c, "perspective 60 oblique", makeCamera({2.4, 1.1, -1.3}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 64, 64), kTf);
+    checkView(c, "parallel oblique", makeCamera({2.5, 3.5, 4.5}, {0.5, 0.5, 0.5}, {0, 0, 1}, true, 1.0, 64, 64), kTf);
+  }
+}
+
+#else
+
+TEST(RenderStream, EngineNotBuilt) {
+  GTEST_SKIP() << "no gatun_core source defines renderStream yet; configure with "
+                  "-DGATUN_RENDER_ENGINE_TESTS=ON to build the engine tests anyway";
+}
+
+#endif
