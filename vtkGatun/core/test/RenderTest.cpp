@@ -776,6 +776,7 @@ void checkView(const Case& c, const std::string& view, const Camera& cam, const 
     // Counters.
     EXPECT_EQ(k.tetsDecoded, c.mesh.tetCount());
     EXPECT_EQ(k.tetsTouched + k.tetsSkipped, k.tetsDecoded);
+    EXPECT_EQ(k.raysDropped, 0u) << "every subsegment must be continued to its end";
     if (c.mesh.tetCount() > 500) {
       EXPECT_LT(k.peakLiveTets, k.tetsDecoded) << "tetrahedra are not freed early";
     }

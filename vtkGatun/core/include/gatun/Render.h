@@ -75,11 +75,12 @@ struct RenderOptions {
   std::function<bool(double)> progress;
 };
 
-/// What a render did. Tetrahedra "touched" had at least one ray through them; "skipped" none
-/// (outside the view, between pixel centres, or fully transparent) and were freed after their
-/// classification.
+/// What a render did. Tetrahedra "touched" had at least one ray through them; "skipped" none;
+/// of those, "freed at once" were proven unreachable by their classification (outside the view
+/// or between pixel centres) and freed right after it. touched + skipped = decoded. "forced"
+/// were processed at the end without being ready (visibility cycles, degenerate cases).
 struct RenderCounters {
-  uint64_t tetsDecoded = 0, tetsTouched = 0, tetsSkipped = 0, tetsForced = 0;
+  uint64_t tetsDecoded = 0, tetsTouched = 0, tetsSkipped = 0, tetsFreedAtOnce = 0, tetsForced = 0;
   uint64_t peakLiveTets = 0, peakLiveFaces = 0, peakRaysInFlight = 0, peakBytes = 0;
   uint64_t segments = 0, pieces = 0;
   uint64_t raysDropped = 0; // subsegments that could not be continued (must be 0; tested)

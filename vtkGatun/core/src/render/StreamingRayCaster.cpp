@@ -100,6 +100,15 @@ double StreamingRayCaster::scalarOf(uint32_t v) const {
   return std::sqrt(m);
 }
 
+// The part of piece [t0, t1] (scalars s0, s1) inside [0, limit of the pixel].
+Rgba StreamingRayCaster::clipped(double s0, double s1, double t0, double t1, uint32_t pixel) const {
+  const double a = std::max(t0, 0.0), b = std::min(t1, double(Limit[pixel]));
+  if (!(b > a)) return Rgba{};
+  if (a == t0 && b == t1) return integrate(s0, s1, t0, t1);
+  auto at = [&](double u) { return t1 > t0 ? s0 + (s1 - s0) * (u - t0) / (t1 - t0) : s0; };
+  return integrate(at(a), at(b), a, b);
+}
+
 Rgba StreamingRayCaster::integrate(double s0, double s1, double t0, double t1) const {
   if (Opt.integrator == Integrator::Sampled) return integrateSampled(Tf, s0, s1, t0, t1, Step);
   return integrateExact(Tf, s0, s1, t1 - t0);
@@ -107,22 +116,20 @@ Rgba StreamingRayCaster::integrate(double s0, double s1, double t0, double t1) c
 
 // ---- boundary projection ------------------------------------------------------------------
 
-void StreamingRayCaster::addBoundaryCrossings(uint32_t face, std::vector<Crossing>& out) const {
-  const LiveFace& f = Faces[face];
-  double p[3][3], sv[3];
-  for (int k = 0; k < 3; ++k) {
-    Stream.position(f.v[k], p[k]);
-    sv[k] = scalarOf(f.v[k]);
-  }
-  // Screen bounding box of the part in front of the near plane (perspective) or of all (parallel).
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  auto addScreen = [&](const double q[3]) {
-    double rel[3] = {q[0] - Cam.position[0], q[1] - Cam.position[1], q[2] - Cam.position[2]};
-    double depth = dot(rel, F), x, y;
+bool StreamingRayCaster::screenBox(const double (*p)[3], int n, double& xmin, double& xmax, double& ymin,
+                                   double& ymax) const {
+  int ahead = 0, behind = 0;
+  for (int k = 0; k < n; ++k) {
+    double rel[3] = {p[k][0] - Cam.position[0], p[k][1] - Cam.position[1], p[k][2] - Cam.position[2]};
+    const double depth = dot(rel, F);
+    double x, y;
     if (Cam.parallel) {
       x = dot(rel, R) / (Cam.parallelScale * Aspect);
       y = dot(rel, U) / Cam.parallelScale;
     } else {
+      if (depth > 0) ++ahead;
+      else if (depth < 0) ++behind;
+      else return false;
       x = dot(rel, R) / (depth * TanHalf * Aspect);
       y = dot(rel, U) / (depth * TanHalf);
     }
@@ -130,30 +137,31 @@ void StreamingRayCaster::addBoundaryCrossings(uint32_t face, std::vector<Crossin
     xmax = std::max(xmax, (x + 1) * 0.5 * Cam.width);
     ymin = std::min(ymin, (y + 1) * 0.5 * Cam.height);
     ymax = std::max(ymax, (y + 1) * 0.5 * Cam.height);
-  };
-  if (Cam.parallel) {
-    for (auto& q : p) addScreen(q);
-  } else {
-    // Clip the triangle against the near plane: only crossings in front of the ray origins count.
-    double depth[3];
-    for (int k = 0; k < 3; ++k) {
-      double rel[3] = {p[k][0] - Cam.position[0], p[k][1] - Cam.position[1], p[k][2] - Cam.position[2]};
-      depth[k] = dot(rel, F) - Cam.nearClip * 0.999;
-    }
-    int in = 0;
-    for (int k = 0; k < 3; ++k) {
-      const int n = (k + 1) % 3;
-      if (depth[k] > 0) { addScreen(p[k]); ++in; }
-      if ((depth[k] > 0) != (depth[n] > 0)) {
-        double w = depth[k] / (depth[k] - depth[n]), q[3];
-        for (int c = 0; c < 3; ++c) q[c] = p[k][c] + w * (p[n][c] - p[k][c]);
-        addScreen(q);
-      }
-    }
-    if (!in) return;
   }
-  const int i0 = std::max(0, int(std::ceil(xmin - 0.5)) - 1), i1 = std::min(Cam.width - 1, int(std::floor(xmax - 0.5)) + 1);
-  const int j0 = std::max(0, int(std::ceil(ymin - 0.5)) - 1), j1 = std::min(Cam.height - 1, int(std::floor(ymax - 0.5)) + 1);
+  return !(ahead && behind); // straddling the eye's plane: unbounded
+}
+
+void StreamingRayCaster::addBoundaryCrossings(uint32_t face, std::vector<Crossing>& out) const {
+  const LiveFace& f = Faces[face];
+  double p[3][3], sv[3];
+  for (int k = 0; k < 3; ++k) {
+    Stream.position(f.v[k], p[k]);
+    sv[k] = Scalar.cellData ? 0.0 : scalarOf(f.v[k]); // cell values come with the tetrahedron
+  }
+  // Crossings are taken along the whole line of each pixel ray, behind its origin too, so that
+  // every segment starts and ends on the boundary (see buildSegments). Screen box: the central
+  // projection of the triangle, which is bounded unless the triangle meets the plane of the eye.
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  if (!screenBox(p, 3, xmin, xmax, ymin, ymax)) {
+    xmin = ymin = -1e300;
+    xmax = ymax = 1e300;
+  }
+  // Clamp in double first: boxes of triangles near the eye's plane are huge (or infinite).
+  auto clampIndex = [](double v, int hi) { return int(std::max(-1.0, std::min(double(hi) + 1.0, v))); };
+  const int i0 = std::max(0, clampIndex(std::ceil(xmin - 0.5), Cam.width) - 1);
+  const int i1 = std::min(Cam.width - 1, clampIndex(std::floor(xmax - 0.5), Cam.width) + 1);
+  const int j0 = std::max(0, clampIndex(std::ceil(ymin - 0.5), Cam.height) - 1);
+  const int j1 = std::min(Cam.height - 1, clampIndex(std::floor(ymax - 0.5), Cam.height) + 1);
   const double* pp[3] = {p[0], p[1], p[2]};
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
@@ -164,7 +172,6 @@ void StreamingRayCaster::addBoundaryCrossings(uint32_t face, std::vector<Crossin
       double hit[3];
       for (int c = 0; c < 3; ++c) hit[c] = w[0] * p[0][c] + w[1] * p[1][c] + w[2] * p[2][c] - l.o[c];
       const double t = dot(hit, l.d);
-      if (t < 0) continue;
       out.push_back({pixel, face, t, w[0] * sv[0] + w[1] * sv[1] + w[2] * sv[2]});
     }
 }
@@ -215,24 +222,20 @@ void StreamingRayCaster::buildSegments(std::vector<Crossing>& cr) {
   for (size_t i = 0; i < cr.size();) {
     size_t j = i;
     while (j < cr.size() && cr[j].pixel == cr[i].pixel) ++j;
-    const uint32_t pixel = cr[i].pixel;
-    const double lim = Limit[pixel];
-    size_t k = i;
-    if ((j - i) % 2 == 1) { // starts inside
-      Segments.push_back({pixel, {}, {}, 0});
-      addRay(uint32_t(Segments.size() - 1), cr[k], -1);
-      ++k;
-    }
-    for (; k + 1 < j; k += 2) {
-      if (cr[k].t >= lim) break;
-      Segments.push_back({pixel, {}, {}, 0});
+    const double lim = Limit[cr[i].pixel];
+    // Along the whole line the crossings pair up (the boundary is closed; an odd last one, from a
+    // non-manifold boundary, has no partner and is ignored). A segment is walked from both of its
+    // boundary ends even where the near or far plane or opaque geometry cuts it: only the
+    // integration is clipped to [0, limit]. Rays then never start or end inside a tetrahedron,
+    // which the readiness argument needs.
+    for (size_t k = i; k + 1 < j; k += 2) {
+      if (cr[k + 1].t <= 0 || cr[k].t >= lim) continue; // wholly behind the origin or beyond the limit
+      Segments.push_back({cr[k].pixel, {}, {}, 0});
       const uint32_t seg = uint32_t(Segments.size() - 1);
       uint32_t f = addRay(seg, cr[k], 1);
-      if (cr[k + 1].t <= lim) { // the far end is visible: walk from both ends
-        uint32_t b = addRay(seg, cr[k + 1], -1);
-        Rays[f].partner = b;
-        Rays[b].partner = f;
-      }
+      uint32_t b = addRay(seg, cr[k + 1], -1);
+      Rays[f].partner = b;
+      Rays[b].partner = f;
     }
     i = j;
   }
@@ -338,33 +341,25 @@ bool StreamingRayCaster::ready(const LiveTet& t) const {
   uint8_t processed = 0;
   for (int k = 0; k < 4; ++k)
     if (Faces[t.face[k]].processed()) processed |= uint8_t(1 << k);
-  return (t.groupPlus & ~processed) == 0 || (t.groupMinus & ~processed) == 0;
+  // A group covers the projection only if it has faces: when the eye is inside the tetrahedron
+  // every face is in one group, and all four must be processed. Both empty: seen exactly edge-on,
+  // no ray can cross it.
+  if (!t.groupPlus && !t.groupMinus) return true;
+  return (t.groupPlus && (t.groupPlus & ~processed) == 0) || (t.groupMinus && (t.groupMinus & ~processed) == 0);
 }
 
 // True when no pixel ray can cross the tetrahedron: its screen box holds no pixel centre, or the
 // few centres it holds miss every face.
 bool StreamingRayCaster::reachesNoPixel(const LiveTet& t) const {
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (const auto& q : t.p) {
-    double rel[3] = {q[0] - Cam.position[0], q[1] - Cam.position[1], q[2] - Cam.position[2]};
-    double depth = dot(rel, F), x, y;
-    if (Cam.parallel) {
-      x = dot(rel, R) / (Cam.parallelScale * Aspect);
-      y = dot(rel, U) / Cam.parallelScale;
-    } else {
-      if (depth <= Cam.nearClip) return false; // straddles the near plane: no cheap answer
-      x = dot(rel, R) / (depth * TanHalf * Aspect);
-      y = dot(rel, U) / (depth * TanHalf);
-    }
-    xmin = std::min(xmin, (x + 1) * 0.5 * Cam.width);
-    xmax = std::max(xmax, (x + 1) * 0.5 * Cam.width);
-    ymin = std::min(ymin, (y + 1) * 0.5 * Cam.height);
-    ymax = std::max(ymax, (y + 1) * 0.5 * Cam.height);
-  }
+  if (!screenBox(t.p, 4, xmin, xmax, ymin, ymax)) return false; // meets the eye's plane
   // Pixel centres (with jitter) inside the closed box, with a margin for rounding.
   const double m = 1e-6;
-  const int i0 = std::max(0, int(std::ceil(xmin - 0.5 - m))), i1 = std::min(Cam.width - 1, int(std::floor(xmax - 0.5 + m)));
-  const int j0 = std::max(0, int(std::ceil(ymin - 0.5 - m))), j1 = std::min(Cam.height - 1, int(std::floor(ymax - 0.5 + m)));
+  auto clampIndex = [](double v, int hi) { return int(std::max(-1.0, std::min(double(hi) + 1.0, v))); };
+  const int i0 = std::max(0, clampIndex(std::ceil(xmin - 0.5 - m), Cam.width));
+  const int i1 = std::min(Cam.width - 1, clampIndex(std::floor(xmax - 0.5 + m), Cam.width));
+  const int j0 = std::max(0, clampIndex(std::ceil(ymin - 0.5 - m), Cam.height));
+  const int j1 = std::min(Cam.height - 1, clampIndex(std::floor(ymax - 0.5 + m), Cam.height));
   if (i0 > i1 || j0 > j1) return true;
   if ((i1 - i0 + 1) * (j1 - j0 + 1) > 8) return false;
   for (int j = j0; j <= j1; ++j)
@@ -412,6 +407,7 @@ uint32_t StreamingRayCaster::admit(const DecodedTet& dt) {
   classify(Tets[id]);
   if (raw || reachesNoPixel(Tets[id])) {
     ++C.tetsSkipped;
+    ++C.tetsFreedAtOnce;
     for (int k = 0; k < 4; ++k) finishSide(Tets[id].face[k], id);
     freeTet(id);
     return kNone;
@@ -532,42 +528,31 @@ void StreamingRayCaster::advance(uint32_t r, uint32_t tid) {
   for (int c = 0; c < 3; ++c) sx += w[c] * t.s[fv[c]];
   double tx = dot(hit, line.d);
   ++C.pieces;
-  const double lim = Limit[pixel];
+  const double s0 = Scalar.cellData ? t.s[0] : ray.s; // cell scalars: the tetrahedron's own value
   if (ray.dir > 0) {
     tx = std::max(tx, ray.t);
-    if (tx >= lim) { // ends at the far plane or opaque geometry
-      const double sl = tx > ray.t ? ray.s + (sx - ray.s) * (lim - ray.t) / (tx - ray.t) : ray.s;
-      ray.acc.over(integrate(ray.s, sl, ray.t, lim));
-      finishRay(r);
-      return;
-    }
-    ray.acc.over(integrate(ray.s, sx, ray.t, tx));
+    ray.acc.over(clipped(s0, sx, ray.t, tx, pixel));
   } else {
     tx = std::min(tx, ray.t);
-    const double a = std::max(tx, 0.0), b = std::min(ray.t, double(lim));
-    if (b > a) {
-      auto at = [&](double u) { return ray.t > tx ? sx + (ray.s - sx) * (u - tx) / (ray.t - tx) : ray.s; };
-      ray.acc.under(integrate(at(a), at(b), a, b));
-    }
-    if (tx <= 0) { // reached the near plane
-      finishRay(r);
-      return;
-    }
+    ray.acc.under(clipped(sx, s0, tx, ray.t, pixel));
   }
   ray.t = tx;
   ray.s = sx;
   const uint32_t exit = t.face[k];
   if (Faces[exit].boundary) {
-    finishRay(r); // left the mesh: a segment end with no partner (clipped far end)
+    // Left the mesh without meeting its partner: only possible where the sides were not
+    // consistent (a degenerate configuration); the partner then finishes on its own.
+    finishRay(r);
     return;
   }
   attach(r, exit);
 }
 
-void StreamingRayCaster::meet(uint32_t fr, uint32_t br, uint32_t) {
+void StreamingRayCaster::meet(uint32_t fr, uint32_t br, uint32_t tid) {
   SubRay& f = Rays[fr];
   SubRay& b = Rays[br];
-  if (b.t > f.t) f.acc.over(integrate(f.s, b.s, f.t, b.t));
+  const double sf = Scalar.cellData ? Tets[tid].s[0] : f.s, sb = Scalar.cellData ? Tets[tid].s[0] : b.s;
+  if (b.t > f.t) f.acc.over(clipped(sf, sb, f.t, b.t, Segments[f.segment].pixel));
   ++C.pieces;
   finishRay(fr);
   finishRay(br);
@@ -608,6 +593,7 @@ void StreamingRayCaster::process(uint32_t tid) {
     f.rays = kNone;
   }
   if (!taken.empty()) ++C.tetsTouched;
+  else ++C.tetsSkipped;
   for (uint32_t r : taken) {
     if (Rays[r].done) continue;
     const uint32_t p = Rays[r].partner;

@@ -115,6 +115,8 @@ private:
   void freeFace(uint32_t face);
   uint32_t newFace(const uint32_t v[3], bool boundary);
   Rgba integrate(double s0, double s1, double t0, double t1) const;
+  Rgba clipped(double s0, double s1, double t0, double t1, uint32_t pixel) const;
+  bool screenBox(const double (*p)[3], int n, double& xmin, double& xmax, double& ymin, double& ymax) const;
   // camera basis for lineOf()
   double F[3], R[3], U[3], TanHalf = 0, Aspect = 1;
   std::vector<std::pair<uint32_t, uint32_t>> Walk; // (ray, resident tet) when draining
