@@ -33,7 +33,8 @@ elseif(GATUN_ENABLE_VTK)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python with Debian's VTK")
   find_package(VTK 9.1 REQUIRED COMPONENTS
     CommonCore CommonDataModel CommonExecutionModel IOCore IOLegacy IOXML IOExodus
-    FiltersCore FiltersGeneral FiltersGeometry IOParallelXML WrappingPythonCore)
+    FiltersCore FiltersGeneral FiltersGeometry IOParallelXML WrappingPythonCore
+    RenderingCore RenderingVolume RenderingOpenGL2 RenderingVolumeOpenGL2 IOImage FiltersSources)
   set(BUILD_SHARED_LIBS ON)
   include(GNUInstallDirs)
   set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")

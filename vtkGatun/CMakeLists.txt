@@ -4,6 +4,7 @@
 vtk_module_add_module(Gatun::vtkGatun
   CLASSES
     vtkGatunReader
+    vtkGatunStreamingRayCaster
     vtkGatunWriter
   PRIVATE_CLASSES
     vtkGatunMeshAdapter)

@@ -1,0 +1,1093 @@
+#include "vtkGatunStreamingRayCaster.h"
+
+#include "vtkGatunMeshAdapter.h"
+#include "vtkGatunReader.h"
+
+#include "vtkAlgorithmOutput.h"
+#include "vtkCamera.h"
+#include "vtkCellData.h"
+#include "vtkCellTypes.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkMath.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLState.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
+#include "vtkTextureObject.h"
+#include "vtkUnstructuredGrid.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtk_glew.h"
+
+#include "gatun/Gatun.h"
+#include "gatun/Render.h"
+
+#include <algorithm>
+#include <array>
+#include <cfloat>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <new>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+// gatun::renderStream cannot take cell scalars yet: it reads the boundary crossings' scalars
+// from a point array (crashing when none is selected) and interpolates between neighbouring
+// cells' values along each ray. Until it can, cell scalars are refused with an error.
+constexpr bool kEngineTakesCellScalars = false;
+
+// Functions that are not piecewise linear in RGB are sampled at this many points.
+constexpr int kTransferSamples = 1024;
+
+void Normalize(double v[3])
+{
+  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (n > 0)
+  {
+    v[0] /= n;
+    v[1] /= n;
+    v[2] /= n;
+  }
+}
+
+// Make the engine's function clamp to zero outside [first, last] node, as VTK does with
+// clamping off: zero-valued nodes just outside the range.
+template <typename Y>
+void AddUnclampedEnds(std::vector<double>& xs, std::vector<Y>& ys, const Y& zero)
+{
+  if (xs.empty())
+  {
+    return;
+  }
+  const double width = std::max(std::abs(xs.back() - xs.front()), std::abs(xs.back()));
+  const double eps = std::max(width, 1.0) * 1e-9;
+  xs.insert(xs.begin(), xs.front() - eps);
+  ys.insert(ys.begin(), zero);
+  xs.push_back(xs.back() + eps);
+  ys.push_back(zero);
+}
+
+void OpacityFromVTK(vtkPiecewiseFunction* f, std::vector<double>& xs, std::vector<double>& ys)
+{
+  xs.clear();
+  ys.clear();
+  if (!f || f->GetSize() == 0)
+  {
+    return;
+  }
+  bool linear = true;
+  for (int i = 0; i < f->GetSize(); ++i)
+  {
+    double node[4];
+    f->GetNodeValue(i, node);
+    linear = linear && node[2] == 0.5 && node[3] == 0.0;
+    if (!xs.empty() && !(node[0] > xs.back()))
+    {
+      continue; // keep x strictly increasing
+    }
+    xs.push_back(node[0]);
+    ys.push_back(node[1]);
+  }
+  if (!linear)
+  {
+    const double lo = xs.front(), hi = xs.back();
+    xs.clear();
+    ys.clear();
+    for (int i = 0; i < kTransferSamples; ++i)
+    {
+      const double x = lo + (hi - lo) * i / (kTransferSamples - 1);
+      if (!xs.empty() && !(x > xs.back()))
+      {
+        continue;
+      }
+      xs.push_back(x);
+      ys.push_back(f->GetValue(x));
+    }
+  }
+  if (!f->GetClamping())
+  {
+    AddUnclampedEnds(xs, ys, 0.0);
+  }
+}
+
+void ColorFromVTK(vtkColorTransferFunction* f, std::vector<double>& xs,
+  std::vector<std::array<double, 3>>& ys)
+{
+  xs.clear();
+  ys.clear();
+  if (!f || f->GetSize() == 0)
+  {
+    return;
+  }
+  bool linear = f->GetColorSpace() == VTK_CTF_RGB && !f->GetUseAboveRangeColor() &&
+    !f->GetUseBelowRangeColor();
+  for (int i = 0; i < f->GetSize(); ++i)
+  {
+    double node[6];
+    f->GetNodeValue(i, node);
+    linear = linear && node[4] == 0.5 && node[5] == 0.0;
+    if (!xs.empty() && !(node[0] > xs.back()))
+    {
+      continue;
+    }
+    xs.push_back(node[0]);
+    ys.push_back({ node[1], node[2], node[3] });
+  }
+  if (!linear)
+  {
+    const double lo = xs.front(), hi = xs.back();
+    xs.clear();
+    ys.clear();
+    for (int i = 0; i < kTransferSamples; ++i)
+    {
+      const double x = lo + (hi - lo) * i / (kTransferSamples - 1);
+      if (!xs.empty() && !(x > xs.back()))
+      {
+        continue;
+      }
+      double rgb[3];
+      f->GetColor(x, rgb);
+      xs.push_back(x);
+      ys.push_back({ rgb[0], rgb[1], rgb[2] });
+    }
+  }
+  if (!f->GetClamping())
+  {
+    AddUnclampedEnds(xs, ys, std::array<double, 3>{ 0, 0, 0 });
+  }
+}
+
+void GrayFromVTK(vtkPiecewiseFunction* f, std::vector<double>& xs,
+  std::vector<std::array<double, 3>>& ys)
+{
+  std::vector<double> gray;
+  OpacityFromVTK(f, xs, gray);
+  ys.clear();
+  for (double g : gray)
+  {
+    ys.push_back({ g, g, g });
+  }
+}
+
+unsigned char ToByte(float v)
+{
+  // Round to nearest (VTK's mappers truncate); NaN and negatives give 0.
+  if (!(v > 0.0f))
+  {
+    return 0;
+  }
+  if (v >= 1.0f)
+  {
+    return 255;
+  }
+  return static_cast<unsigned char>(std::lround(v * 255.0f));
+}
+
+std::string CellTypeName(int type)
+{
+  const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
+  std::ostringstream s;
+  s << (name && *name ? name : "unknown cell type") << " (VTK cell type " << type << ")";
+  return s.str();
+}
+
+// A similarity transform x -> s R x + t: its inverse and the scale s. False for anything else.
+bool InvertSimilarity(vtkMatrix4x4* m, double inverse[16], double& scale)
+{
+  double a[16];
+  vtkMatrix4x4::DeepCopy(a, m);
+  if (a[12] != 0 || a[13] != 0 || a[14] != 0 || a[15] != 1)
+  {
+    return false;
+  }
+  double lin[3][3];
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      lin[i][j] = a[4 * i + j];
+    }
+  }
+  const double det = vtkMath::Determinant3x3(lin);
+  if (!(det > 0))
+  {
+    return false;
+  }
+  scale = std::cbrt(det);
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      double d = 0;
+      for (int k = 0; k < 3; ++k)
+      {
+        d += lin[k][i] * lin[k][j];
+      }
+      if (std::abs(d / (scale * scale) - (i == j ? 1.0 : 0.0)) > 1e-6)
+      {
+        return false;
+      }
+    }
+  }
+  vtkMatrix4x4::Invert(a, inverse);
+  return true;
+}
+
+void TransformPoint(const double m[16], const double in[3], double out[3])
+{
+  double p[3];
+  for (int i = 0; i < 3; ++i)
+  {
+    p[i] = m[4 * i] * in[0] + m[4 * i + 1] * in[1] + m[4 * i + 2] * in[2] + m[4 * i + 3];
+  }
+  out[0] = p[0];
+  out[1] = p[1];
+  out[2] = p[2];
+}
+
+void TransformVector(const double m[16], const double in[3], double out[3])
+{
+  double p[3];
+  for (int i = 0; i < 3; ++i)
+  {
+    p[i] = m[4 * i] * in[0] + m[4 * i + 1] * in[1] + m[4 * i + 2] * in[2];
+  }
+  out[0] = p[0];
+  out[1] = p[1];
+  out[2] = p[2];
+}
+
+// Name, size and modification time: a file that changes gets read again.
+bool FileKeyOf(const std::string& path, std::string& key, std::string& problem)
+{
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+  {
+    problem = "no such file";
+    return false;
+  }
+  if (!std::filesystem::is_regular_file(path, ec))
+  {
+    problem = "not a regular file";
+    return false;
+  }
+  const auto size = std::filesystem::file_size(path, ec);
+  const auto time = std::filesystem::last_write_time(path, ec);
+  if (ec)
+  {
+    problem = ec.message();
+    return false;
+  }
+  std::ostringstream s;
+  s << path << '\n' << size << '\n' << time.time_since_epoch().count();
+  key = s.str();
+  return true;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+class vtkGatunStreamingRayCaster::vtkInternals
+{
+public:
+  // Streaming from a file: its bytes, header and state.
+  std::string FileKey;
+  std::vector<uint8_t> FileBytes;
+  gatun::FileInfo FileInfo;
+  std::string FileProblem; // "" when FileBytes/FileInfo are valid for FileKey
+
+  // Encoded input: what it was made from.
+  const void* EncodedInput = nullptr;
+  vtkMTimeType EncodedInputTime = 0;
+  const void* EncodedArray = nullptr;
+  vtkMTimeType EncodedArrayTime = 0;
+  int EncodedCellFlag = -1;
+  std::vector<uint8_t> EncodedBytes;
+  uint64_t EncodedTets = 0;
+
+  // Drawing.
+  vtkSmartPointer<vtkTextureObject> Texture;
+  std::vector<unsigned char> Pixels;
+
+  bool WarnedCamera = false;
+
+  // What GetDataObjectInput() returns when streaming from FileName without an input.
+  vtkNew<vtkUnstructuredGrid> Placeholder;
+
+  // Load (or keep) the file's bytes. False with `problem` when it cannot be streamed.
+  bool LoadFile(const std::string& path, int& reads, std::string& problem)
+  {
+    std::string key;
+    if (!FileKeyOf(path, key, problem))
+    {
+      this->FileKey.clear();
+      this->FileBytes.clear();
+      return false;
+    }
+    if (key == this->FileKey)
+    {
+      problem = this->FileProblem;
+      return problem.empty();
+    }
+    this->FileKey = key;
+    this->FileBytes.clear();
+    this->FileBytes.shrink_to_fit();
+    this->FileInfo = gatun::FileInfo();
+    ++reads;
+    gatun::Status status = gatun::readFile(path, this->FileBytes);
+    if (status)
+    {
+      status = gatun::readInfo(this->FileBytes.data(), this->FileBytes.size(), this->FileInfo);
+    }
+    this->FileProblem = status ? std::string() : status.message();
+    if (!status)
+    {
+      this->FileBytes.clear();
+      this->FileBytes.shrink_to_fit();
+    }
+    problem = this->FileProblem;
+    return problem.empty();
+  }
+};
+
+//------------------------------------------------------------------------------
+vtkStandardNewMacro(vtkGatunStreamingRayCaster);
+
+vtkGatunStreamingRayCaster::vtkGatunStreamingRayCaster()
+  : Internals(new vtkInternals)
+{
+}
+
+vtkGatunStreamingRayCaster::~vtkGatunStreamingRayCaster()
+{
+  this->SetFileName(nullptr);
+  delete this->Internals;
+}
+
+int vtkGatunStreamingRayCaster::FillInputPortInformation(int port, vtkInformation* info)
+{
+  const int ok = this->Superclass::FillInputPortInformation(port, info);
+  // Streaming from FileName needs no input at all.
+  info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return ok;
+}
+
+void vtkGatunStreamingRayCaster::ReleaseGraphicsResources(vtkWindow* window)
+{
+  if (this->Internals->Texture)
+  {
+    this->Internals->Texture->ReleaseGraphicsResources(window);
+    this->Internals->Texture = nullptr;
+  }
+}
+
+//------------------------------------------------------------------------------
+// The file to stream from: FileName, else the FileName of a vtkGatunReader feeding the input.
+static std::string StreamFileName(vtkGatunStreamingRayCaster* self, const char* fileName)
+{
+  if (fileName && *fileName)
+  {
+    return fileName;
+  }
+  if (self->GetNumberOfInputConnections(0) > 0)
+  {
+    vtkAlgorithmOutput* connection = self->GetInputConnection(0, 0);
+    auto* reader =
+      vtkGatunReader::SafeDownCast(connection ? connection->GetProducer() : nullptr);
+    if (reader && reader->GetFileName() && *reader->GetFileName())
+    {
+      return reader->GetFileName();
+    }
+  }
+  return std::string();
+}
+
+void vtkGatunStreamingRayCaster::Update()
+{
+  if (StreamFileName(this, this->FileName).empty())
+  {
+    this->Superclass::Update();
+  }
+}
+
+void vtkGatunStreamingRayCaster::Update(int port)
+{
+  if (StreamFileName(this, this->FileName).empty())
+  {
+    this->Superclass::Update(port);
+  }
+}
+
+vtkDataObject* vtkGatunStreamingRayCaster::GetDataObjectInput()
+{
+  vtkDataObject* input = this->Superclass::GetDataObjectInput();
+  if (!input && this->FileName && *this->FileName)
+  {
+    return this->Internals->Placeholder;
+  }
+  return input;
+}
+
+double* vtkGatunStreamingRayCaster::GetBounds()
+{
+  const std::string path = StreamFileName(this, this->FileName);
+  if (path.empty())
+  {
+    return this->Superclass::GetBounds();
+  }
+  std::string problem;
+  if (this->Internals->LoadFile(path, this->NumberOfFileReads, problem))
+  {
+    std::copy(this->Internals->FileInfo.bounds, this->Internals->FileInfo.bounds + 6,
+      this->Bounds);
+  }
+  else
+  {
+    vtkMath::UninitializeBounds(this->Bounds);
+  }
+  return this->Bounds;
+}
+
+//------------------------------------------------------------------------------
+void vtkGatunStreamingRayCaster::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  this->LastRenderSucceeded = 0;
+  this->TetsDecoded = this->TetsTouched = this->TetsSkipped = this->TetsForced = 0;
+  this->PeakLiveTets = this->PeakLiveFaces = this->PeakRaysInFlight = this->PeakBytes = 0;
+  this->RaysDropped = 0;
+  this->FirstPartialSeconds = this->TotalSeconds = 0.0;
+  if (!ren || !vol || !vol->GetProperty())
+  {
+    vtkErrorMacro("Render needs a renderer and a volume with a property.");
+    return;
+  }
+  vtkOpenGLRenderWindow* window = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+  if (!window)
+  {
+    vtkErrorMacro("vtkGatunStreamingRayCaster needs an OpenGL render window.");
+    return;
+  }
+  if (this->BlendMode != vtkUnstructuredGridVolumeMapper::COMPOSITE_BLEND)
+  {
+    vtkErrorMacro("Only composite blending is supported (BlendMode " << this->BlendMode << ").");
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  try
+  {
+    this->RenderInternal(ren, vol, window);
+  }
+  catch (const std::bad_alloc&)
+  {
+    vtkErrorMacro("Out of memory while rendering.");
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Rendering failed: " << e.what());
+  }
+  // What vtkVolume adds to its estimated render time (for LOD decisions).
+  this->TimeToDraw =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+//------------------------------------------------------------------------------
+// Everything that can fail before the engine runs, and the engine's inputs.
+struct vtkGatunStreamingRayCasterFrame
+{
+  const uint8_t* Data = nullptr;
+  size_t Size = 0;
+  gatun::StreamOptions Stream;
+  gatun::ScalarSelection Scalar;
+  bool Empty = false;
+};
+
+bool vtkGatunStreamingRayCaster::PrepareFromFile(const std::string& path,
+  vtkGatunStreamingRayCasterFrame& frame)
+{
+  vtkInternals& in = *this->Internals;
+  std::string problem;
+  if (!in.LoadFile(path, this->NumberOfFileReads, problem))
+  {
+    vtkErrorMacro("Cannot stream '" << path << "': " << problem);
+    return false;
+  }
+  const gatun::FileInfo& info = in.FileInfo;
+  const std::vector<gatun::ArrayInfo>* arrays = nullptr;
+  size_t index = 0;
+  bool cell = false;
+  const char* what = "";
+  auto byName = [&](const std::vector<gatun::ArrayInfo>& list) -> bool {
+    for (size_t i = 0; i < list.size(); ++i)
+    {
+      if (this->ArrayName && list[i].name == this->ArrayName)
+      {
+        index = i;
+        return true;
+      }
+    }
+    return false;
+  };
+  switch (this->ScalarMode)
+  {
+    case VTK_SCALAR_MODE_DEFAULT:
+      cell = info.pointArrays.empty() && !info.cellArrays.empty();
+      arrays = cell ? &info.cellArrays : &info.pointArrays;
+      what = "a point or cell array";
+      break;
+    case VTK_SCALAR_MODE_USE_POINT_DATA:
+      arrays = &info.pointArrays;
+      what = "a point array";
+      break;
+    case VTK_SCALAR_MODE_USE_CELL_DATA:
+      arrays = &info.cellArrays;
+      cell = true;
+      what = "a cell array";
+      break;
+    case VTK_SCALAR_MODE_USE_POINT_FIELD_DATA:
+    case VTK_SCALAR_MODE_USE_CELL_FIELD_DATA:
+    {
+      cell = this->ScalarMode == VTK_SCALAR_MODE_USE_CELL_FIELD_DATA;
+      arrays = cell ? &info.cellArrays : &info.pointArrays;
+      const bool found = this->ArrayAccessMode == VTK_GET_ARRAY_BY_ID
+        ? (this->ArrayId >= 0 && static_cast<size_t>(this->ArrayId) < arrays->size() &&
+            ((index = static_cast<size_t>(this->ArrayId)), true))
+        : byName(*arrays);
+      if (!found)
+      {
+        std::ostringstream which;
+        if (this->ArrayAccessMode == VTK_GET_ARRAY_BY_ID)
+        {
+          which << "array number " << this->ArrayId;
+        }
+        else
+        {
+          which << "array '" << (this->ArrayName ? this->ArrayName : "") << "'";
+        }
+        vtkErrorMacro("'" << path << "' has no " << (cell ? "cell" : "point") << " "
+                          << which.str() << ".");
+        return false;
+      }
+      what = "";
+      break;
+    }
+    default:
+      vtkErrorMacro("Scalar mode " << this->GetScalarModeAsString()
+                                   << " cannot be streamed from '" << path
+                                   << "' (field data are not per point or cell).");
+      return false;
+  }
+  if (arrays->empty())
+  {
+    vtkErrorMacro("'" << path << "' has no " << what << " to use as scalars.");
+    return false;
+  }
+  const gatun::ArrayInfo& array = (*arrays)[index];
+  if (array.name.empty())
+  {
+    vtkErrorMacro("'" << path << "': the scalar array has no name and cannot be selected for "
+                         "streaming.");
+    return false;
+  }
+  (cell ? frame.Stream.cellArrays : frame.Stream.pointArrays).push_back(array.name);
+  frame.Scalar.cellData = cell;
+  frame.Scalar.which = 0;
+  frame.Scalar.component = 0;
+  frame.Data = in.FileBytes.data();
+  frame.Size = in.FileBytes.size();
+  frame.Empty = info.tets == 0;
+  this->CompressedBytes = in.FileBytes.size();
+  this->LastRenderFromFile = 1;
+  return true;
+}
+
+bool vtkGatunStreamingRayCaster::PrepareFromInput(vtkGatunStreamingRayCasterFrame& frame)
+{
+  vtkInternals& in = *this->Internals;
+  if (!this->GetInputAlgorithm())
+  {
+    vtkErrorMacro("No input and no FileName: nothing to render.");
+    return false;
+  }
+  this->GetInputAlgorithm()->UpdateWholeExtent();
+  vtkUnstructuredGridBase* base = this->GetInput();
+  vtkUnstructuredGrid* grid = vtkUnstructuredGrid::SafeDownCast(base);
+  if (!grid)
+  {
+    vtkErrorMacro("The input must be a vtkUnstructuredGrid of tetrahedra (got "
+      << (base ? base->GetClassName() : "nothing") << ").");
+    return false;
+  }
+  const long long bad = vtkGatunMeshAdapter::FirstNonTetrahedron(grid);
+  if (bad >= 0)
+  {
+    vtkErrorMacro("Only tetrahedra can be rendered: cell "
+      << bad << " is a " << CellTypeName(grid->GetCellType(static_cast<vtkIdType>(bad)))
+      << ".");
+    return false;
+  }
+  int cellFlag = 0;
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(grid, this->ScalarMode,
+    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  if (!scalars)
+  {
+    vtkErrorMacro("The input has no scalars to render (scalar mode "
+      << this->GetScalarModeAsString() << ").");
+    return false;
+  }
+  if (cellFlag == 2)
+  {
+    vtkErrorMacro("Field-data scalars are not per point or cell and cannot be rendered.");
+    return false;
+  }
+  const vtkIdType expected = cellFlag ? grid->GetNumberOfCells() : grid->GetNumberOfPoints();
+  if (scalars->GetNumberOfTuples() != expected)
+  {
+    vtkErrorMacro("The scalar array '" << (scalars->GetName() ? scalars->GetName() : "")
+      << "' has " << scalars->GetNumberOfTuples() << " tuples for " << expected
+      << (cellFlag ? " cells." : " points."));
+    return false;
+  }
+  frame.Empty = grid->GetNumberOfCells() == 0;
+  const bool cached = in.EncodedInput == grid && in.EncodedInputTime == grid->GetMTime() &&
+    in.EncodedArray == scalars && in.EncodedArrayTime == scalars->GetMTime() &&
+    in.EncodedCellFlag == cellFlag && !in.EncodedBytes.empty();
+  if (!cached && !frame.Empty)
+  {
+    in.EncodedBytes.clear();
+    in.EncodedBytes.shrink_to_fit();
+    in.EncodedInput = nullptr;
+    // Only the geometry, the tetrahedra and component 0 of the scalars go into the stream.
+    vtkNew<vtkUnstructuredGrid> bare;
+    bare->SetPoints(grid->GetPoints());
+    bare->SetCells(grid->GetCellTypesArray(), grid->GetCells());
+    // A new array object (sharing the values when there is one component), so that naming it
+    // leaves the caller's array alone.
+    vtkSmartPointer<vtkDataArray> one = vtk::TakeSmartPointer(scalars->NewInstance());
+    if (scalars->GetNumberOfComponents() == 1)
+    {
+      one->ShallowCopy(scalars);
+    }
+    else
+    {
+      one->SetNumberOfComponents(1);
+      one->SetNumberOfTuples(scalars->GetNumberOfTuples());
+      one->CopyComponent(0, scalars, 0);
+    }
+    one->SetName("scalar");
+    (cellFlag ? static_cast<vtkFieldData*>(bare->GetCellData())
+              : static_cast<vtkFieldData*>(bare->GetPointData()))
+      ->AddArray(one);
+    gatun::Mesh mesh;
+    std::string problem;
+    if (!vtkGatunMeshAdapter::ToMesh(bare, mesh, problem))
+    {
+      vtkErrorMacro("Cannot encode the input: " << problem);
+      return false;
+    }
+    gatun::EncoderOptions options;
+    options.keepOriginalOrder = false;
+    options.tryGenericCompressors = false;
+    const gatun::Status status = gatun::encode(mesh, options, in.EncodedBytes);
+    ++this->NumberOfEncodes;
+    if (!status)
+    {
+      in.EncodedBytes.clear();
+      vtkErrorMacro("Cannot encode the input: " << status.message());
+      return false;
+    }
+    in.EncodedInput = grid;
+    in.EncodedInputTime = grid->GetMTime();
+    in.EncodedArray = scalars;
+    in.EncodedArrayTime = scalars->GetMTime();
+    in.EncodedCellFlag = cellFlag;
+    in.EncodedTets = mesh.tetCount();
+  }
+  (cellFlag ? frame.Stream.cellArrays : frame.Stream.pointArrays).push_back("scalar");
+  frame.Scalar.cellData = cellFlag != 0;
+  frame.Scalar.which = 0;
+  frame.Scalar.component = 0;
+  frame.Data = in.EncodedBytes.data();
+  frame.Size = in.EncodedBytes.size();
+  this->CompressedBytes = in.EncodedBytes.size();
+  this->LastRenderFromFile = 0;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkGatunStreamingRayCaster::RenderInternal(
+  vtkRenderer* ren, vtkVolume* vol, vtkOpenGLRenderWindow* window)
+{
+  vtkInternals& in = *this->Internals;
+
+  // Where the tetrahedra come from.
+  vtkGatunStreamingRayCasterFrame frame;
+  const std::string path = StreamFileName(this, this->FileName);
+  if (!(path.empty() ? this->PrepareFromInput(frame) : this->PrepareFromFile(path, frame)))
+  {
+    return;
+  }
+  if (frame.Scalar.cellData && !kEngineTakesCellScalars)
+  {
+    vtkErrorMacro("Cell scalars cannot be rendered yet (the Gatun engine takes point scalars "
+                  "only); choose a point array.");
+    return;
+  }
+
+  // The camera, in the volume's own coordinates.
+  int width = 0, height = 0, x0 = 0, y0 = 0;
+  ren->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
+  if (width <= 0 || height <= 0)
+  {
+    this->LastRenderSucceeded = 1;
+    return;
+  }
+  vtkCamera* vcam = ren->GetActiveCamera();
+  if (!in.WarnedCamera &&
+    (vcam->GetWindowCenter()[0] != 0 || vcam->GetWindowCenter()[1] != 0 ||
+      vcam->GetViewShear()[0] != 0 || vcam->GetViewShear()[1] != 0 ||
+      vcam->GetUseOffAxisProjection()))
+  {
+    in.WarnedCamera = true;
+    vtkWarningMacro("The camera's window center, view shear and off-axis projection are not "
+                    "supported and are ignored.");
+  }
+  gatun::Camera cam;
+  cam.width = width;
+  cam.height = height;
+  vcam->GetPosition(cam.position);
+  vcam->GetFocalPoint(cam.focalPoint);
+  vcam->GetViewUp(cam.viewUp);
+  cam.parallel = vcam->GetParallelProjection() != 0;
+  cam.parallelScale = vcam->GetParallelScale();
+  const double aspect = double(width) / double(height);
+  cam.viewAngle = vcam->GetViewAngle();
+  if (vcam->GetUseHorizontalViewAngle())
+  {
+    const double half = vtkMath::RadiansFromDegrees(0.5 * cam.viewAngle);
+    cam.viewAngle = vtkMath::DegreesFromRadians(2.0 * std::atan(std::tan(half) / aspect));
+  }
+  double range[2];
+  vcam->GetClippingRange(range);
+  cam.nearClip = range[0];
+  cam.farClip = range[1];
+
+  double toData[16];
+  double scale = 1.0;
+  vtkMatrix4x4::Identity(toData);
+  vtkMatrix4x4* matrix = vol->GetMatrix();
+  if (matrix && !matrix->IsIdentity())
+  {
+    if (!InvertSimilarity(matrix, toData, scale))
+    {
+      vtkErrorMacro("The volume's matrix must be a rotation, translation and uniform scaling.");
+      return;
+    }
+    TransformPoint(toData, cam.position, cam.position);
+    TransformPoint(toData, cam.focalPoint, cam.focalPoint);
+    TransformVector(toData, cam.viewUp, cam.viewUp);
+    Normalize(cam.viewUp);
+    cam.nearClip /= scale;
+    cam.farClip /= scale;
+    cam.parallelScale /= scale;
+  }
+
+  // Transfer functions of component 0.
+  vtkVolumeProperty* property = vol->GetProperty();
+  gatun::TransferFunction tf;
+  if (property->GetColorChannels(0) == 1)
+  {
+    GrayFromVTK(property->GetGrayTransferFunction(0), tf.colorX, tf.colorRGB);
+  }
+  else
+  {
+    ColorFromVTK(property->GetRGBTransferFunction(0), tf.colorX, tf.colorRGB);
+  }
+  OpacityFromVTK(property->GetScalarOpacity(0), tf.opacityX, tf.opacity);
+  tf.unitDistance = property->GetScalarOpacityUnitDistance(0) / scale;
+  if (!(tf.unitDistance > 0))
+  {
+    vtkErrorMacro("The scalar opacity unit distance must be positive.");
+    return;
+  }
+
+  gatun::RenderOptions options;
+  options.integrator =
+    this->Integrator == SAMPLED ? gatun::Integrator::Sampled : gatun::Integrator::Exact;
+  options.sampleDistance = this->SampleDistance / scale;
+  options.threads = this->NumberOfThreads;
+
+  // Opaque geometry already drawn: each pixel's depth as a distance along its ray.
+  if (this->UseDepthBuffer && ren->GetNumberOfPropsRendered() > 0)
+  {
+    std::vector<float> z(size_t(width) * size_t(height), 1.0f);
+    if (window->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1, z.data()) == VTK_OK)
+    {
+      double toWorld[16];
+      vtkMatrix4x4::Invert(
+        *vcam->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1)
+           ->Element,
+        toWorld);
+      options.depthLimit.assign(z.size(), FLT_MAX);
+      bool any = false;
+      for (int j = 0; j < height; ++j)
+      {
+        for (int i = 0; i < width; ++i)
+        {
+          const size_t p = size_t(j) * size_t(width) + size_t(i);
+          if (!(z[p] < 1.0f))
+          {
+            continue; // nothing drawn there
+          }
+          const double ndc[4] = { 2.0 * (i + 0.5) / width - 1.0, 2.0 * (j + 0.5) / height - 1.0,
+            2.0 * z[p] - 1.0, 1.0 };
+          double world[4];
+          vtkMatrix4x4::MultiplyPoint(toWorld, ndc, world);
+          if (world[3] == 0)
+          {
+            continue;
+          }
+          double point[3] = { world[0] / world[3], world[1] / world[3], world[2] / world[3] };
+          TransformPoint(toData, point, point);
+          const gatun::Ray ray = gatun::rayForPixel(cam, i, j);
+          const double t = (point[0] - ray.origin[0]) * ray.direction[0] +
+            (point[1] - ray.origin[1]) * ray.direction[1] +
+            (point[2] - ray.origin[2]) * ray.direction[2];
+          options.depthLimit[p] = static_cast<float>(std::max(0.0, t));
+          any = true;
+        }
+      }
+      if (!any)
+      {
+        options.depthLimit.clear();
+      }
+    }
+  }
+
+  // Cast.
+  bool aborted = false;
+  vtkRenderWindow* renderWindow = ren->GetRenderWindow();
+  options.progress = [this, renderWindow, &aborted](double fraction) {
+    this->InvokeEvent(vtkCommand::VolumeMapperRenderProgressEvent, &fraction);
+    if (renderWindow->CheckAbortStatus())
+    {
+      aborted = true;
+      return false;
+    }
+    return true;
+  };
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderStartEvent, nullptr);
+  gatun::Image image;
+  gatun::RenderCounters counters;
+  if (frame.Empty)
+  {
+    this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
+    this->LastRenderSucceeded = 1;
+    return;
+  }
+  gatun::TetStream stream;
+  gatun::Status status = stream.open(frame.Data, frame.Size, frame.Stream);
+  if (status)
+  {
+    double zero = 0.0;
+    this->InvokeEvent(vtkCommand::VolumeMapperRenderProgressEvent, &zero);
+    status = gatun::renderStream(stream, frame.Scalar, cam, tf, options, image, &counters);
+  }
+  this->TetsDecoded = counters.tetsDecoded;
+  this->TetsTouched = counters.tetsTouched;
+  this->TetsSkipped = counters.tetsSkipped;
+  this->TetsForced = counters.tetsForced;
+  this->PeakLiveTets = counters.peakLiveTets;
+  this->PeakLiveFaces = counters.peakLiveFaces;
+  this->PeakRaysInFlight = counters.peakRaysInFlight;
+  this->PeakBytes = counters.peakBytes;
+  this->RaysDropped = counters.raysDropped;
+  this->FirstPartialSeconds = counters.firstPartialSeconds;
+  this->TotalSeconds = counters.totalSeconds;
+  if (!status)
+  {
+    this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
+    vtkErrorMacro("Rendering " << (path.empty() ? std::string("the input") : "'" + path + "'")
+                               << " failed: " << status.message());
+    return;
+  }
+  if (!aborted)
+  {
+    double one = 1.0;
+    this->InvokeEvent(vtkCommand::VolumeMapperRenderProgressEvent, &one);
+  }
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
+  if (aborted)
+  {
+    return; // like VTK's mappers: an aborted frame is not shown
+  }
+  if (image.width != width || image.height != height ||
+    image.rgba.size() != size_t(width) * size_t(height) * 4)
+  {
+    vtkErrorMacro("The engine returned a " << image.width << "x" << image.height
+                                           << " image for a " << width << "x" << height
+                                           << " viewport.");
+    return;
+  }
+  this->DrawImage(window, image.rgba.data(), width, height, x0, y0);
+  this->LastRenderSucceeded = 1;
+}
+
+//------------------------------------------------------------------------------
+// The premultiplied image, rounded to 8 bits, one texel per pixel over the viewport: a texture
+// of exactly the viewport's size, nearest filtering, texture coordinates 0..1 over a quad
+// that covers the viewport, so every fragment centre samples its texel's centre.
+void vtkGatunStreamingRayCaster::DrawImage(vtkOpenGLRenderWindow* window, const float* rgba,
+  int width, int height, int x0, int y0)
+{
+  vtkInternals& in = *this->Internals;
+  const size_t n = size_t(width) * size_t(height) * 4;
+  in.Pixels.resize(n);
+  for (size_t k = 0; k < n; ++k)
+  {
+    in.Pixels[k] = ToByte(rgba[k]);
+  }
+  if (!in.Texture)
+  {
+    in.Texture = vtkSmartPointer<vtkTextureObject>::New();
+  }
+  vtkTextureObject* texture = in.Texture;
+  texture->SetContext(window);
+  texture->SetMinificationFilter(vtkTextureObject::Nearest);
+  texture->SetMagnificationFilter(vtkTextureObject::Nearest);
+  texture->SetWrapS(vtkTextureObject::ClampToEdge);
+  texture->SetWrapT(vtkTextureObject::ClampToEdge);
+  if (!texture->Create2DFromRaw(static_cast<unsigned int>(width),
+        static_cast<unsigned int>(height), 4, VTK_UNSIGNED_CHAR, in.Pixels.data()))
+  {
+    vtkErrorMacro("Cannot create a " << width << "x" << height << " texture for the image.");
+    return;
+  }
+  vtkOpenGLState* state = window->GetState();
+  vtkOpenGLState::ScopedglDepthMask depthMask(state);
+  vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(state);
+  vtkOpenGLState::ScopedglViewport viewport(state);
+  state->vtkglDepthMask(GL_FALSE);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglEnable(GL_BLEND);
+  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  state->vtkglViewport(x0, y0, width, height);
+  float tcoords[8] = { 0.f, 0.f, 1.f, 0.f, 1.f, 1.f, 0.f, 1.f };
+  float verts[12] = { -1.f, -1.f, 0.f, 1.f, -1.f, 0.f, 1.f, 1.f, 0.f, -1.f, 1.f, 0.f };
+  texture->CopyToFrameBuffer(tcoords, verts, nullptr, nullptr);
+}
+
+//------------------------------------------------------------------------------
+int vtkGatunStreamingRayCaster::ComputeScalarRange(double range[2])
+{
+  range[0] = 0.0;
+  range[1] = 1.0;
+  const std::string path = StreamFileName(this, this->FileName);
+  if (path.empty())
+  {
+    if (!this->GetInputAlgorithm())
+    {
+      vtkErrorMacro("No input and no FileName.");
+      return 0;
+    }
+    this->GetInputAlgorithm()->UpdateWholeExtent();
+    int cellFlag = 0;
+    vtkDataArray* scalars = this->GetInput()
+      ? vtkAbstractMapper::GetScalars(this->GetInput(), this->ScalarMode, this->ArrayAccessMode,
+          this->ArrayId, this->ArrayName, cellFlag)
+      : nullptr;
+    if (!scalars)
+    {
+      vtkErrorMacro("The input has no scalars.");
+      return 0;
+    }
+    scalars->GetRange(range, 0);
+    return 1;
+  }
+  vtkGatunStreamingRayCasterFrame frame;
+  if (!this->PrepareFromFile(path, frame))
+  {
+    return 0;
+  }
+  gatun::TetStream stream;
+  gatun::Status status = stream.open(frame.Data, frame.Size, frame.Stream);
+  double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
+  auto add = [&](double v) {
+    if (v == v)
+    {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  };
+  gatun::StreamTet tet;
+  while (status && stream.next(tet))
+  {
+    if (frame.Scalar.cellData)
+    {
+      add(stream.cellValue(0, 0));
+    }
+    else
+    {
+      for (uint32_t v : tet.v)
+      {
+        add(stream.pointValue(0, v, 0));
+      }
+    }
+  }
+  if (status)
+  {
+    status = stream.status();
+  }
+  if (!status)
+  {
+    vtkErrorMacro("Cannot stream '" << path << "': " << status.message());
+    return 0;
+  }
+  if (lo <= hi)
+  {
+    range[0] = lo;
+    range[1] = hi;
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkGatunStreamingRayCaster::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "Integrator: " << (this->Integrator == SAMPLED ? "Sampled" : "Exact") << "\n";
+  os << indent << "SampleDistance: " << this->SampleDistance << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "UseDepthBuffer: " << (this->UseDepthBuffer ? "On" : "Off") << "\n";
+  os << indent << "TetsDecoded: " << this->TetsDecoded << "\n";
+  os << indent << "TetsTouched: " << this->TetsTouched << "\n";
+  os << indent << "TetsSkipped: " << this->TetsSkipped << "\n";
+  os << indent << "TetsForced: " << this->TetsForced << "\n";
+  os << indent << "PeakLiveTets: " << this->PeakLiveTets << "\n";
+  os << indent << "PeakLiveFaces: " << this->PeakLiveFaces << "\n";
+  os << indent << "PeakRaysInFlight: " << this->PeakRaysInFlight << "\n";
+  os << indent << "PeakBytes: " << this->PeakBytes << "\n";
+  os << indent << "RaysDropped: " << this->RaysDropped << "\n";
+  os << indent << "FirstPartialSeconds: " << this->FirstPartialSeconds << "\n";
+  os << indent << "TotalSeconds: " << this->TotalSeconds << "\n";
+  os << indent << "NumberOfEncodes: " << this->NumberOfEncodes << "\n";
+  os << indent << "NumberOfFileReads: " << this->NumberOfFileReads << "\n";
+  os << indent << "CompressedBytes: " << this->CompressedBytes << "\n";
+  os << indent << "LastRenderFromFile: " << this->LastRenderFromFile << "\n";
+  os << indent << "LastRenderSucceeded: " << this->LastRenderSucceeded << "\n";
+}
