@@ -1,5 +1,5 @@
 # The `gatun` command-line tool: compress, decompress, info, verify.
-add_executable(gatun gatun.cxx)
+add_executable(gatun gatun.cxx RenderCommand.cxx)
 # It speaks both VTK (reading .vtu/.vtk/Exodus, writing .vtu) and the core (in-memory round trips
 # for `verify`, section sizes for `info`), so it links the module and the core directly.
 target_link_libraries(gatun PRIVATE
@@ -14,6 +14,9 @@ target_link_libraries(gatun PRIVATE
   VTK::IOLegacy
   VTK::IOXML
   VTK::IOExodus)
+# `gatun render` (RenderCommand.cxx) writes its images with OpenImageIO.
+include("${CMAKE_CURRENT_SOURCE_DIR}/GatunOpenImageIO.cmake")
+target_link_libraries(gatun PRIVATE gatun_openimageio)
 set_target_properties(gatun PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 # VTK's object factories (e.g. for the Exodus reader's dependencies) register through autoinit.
 vtk_module_autoinit(TARGETS gatun MODULES VTK::IOLegacy VTK::IOXML VTK::IOExodus)

@@ -4,6 +4,7 @@
 //   gatun decompress IN.gtn OUT.vtu
 //   gatun info IN [--commands] [--no-order] [--tetrahedralize]
 //   gatun verify IN [--tetrahedralize]
+//   gatun render IN.gtn OUT.png|OUT.exr [options]   (RenderCommand.cxx)
 //
 // Exit status: 0 success (verify: bit-exact), 1 verify found a difference, 2 any error.
 // Every error goes to stderr as one message naming the file and the problem.
@@ -45,6 +46,8 @@
 #include <string>
 #include <vector>
 
+int gatunRender(int argc, char** argv); // RenderCommand.cxx
+
 namespace
 {
 constexpr int ExitOk = 0;
@@ -69,6 +72,15 @@ usage:
   gatun verify IN [--tetrahedralize]
       Round trip IN (a mesh file or a .gtn) through the codec and through VTK in memory and
       compare bit for bit. Exit 0 if identical, 1 if different, 2 on error.
+  gatun render IN.gtn OUT.png|OUT.exr [--size W H] [--azimuth A] [--elevation E]
+               [--array NAME] [--integrator exact|sampled] [--step S] [--alpha]
+               [--range LO HI] [--unit-distance U] [--threads N]
+      Volume-render IN.gtn while it decodes (no window needed). Camera fitted to the bounds
+      (view angle 30, like vtkRenderer::ResetCamera), then rotated by azimuth / elevation in
+      degrees; default size 512 512. A cool-to-warm colour ramp and linear opacity over the
+      array's range (found by streaming the array once, or --range), unit distance
+      diagonal/50. NAME: a point array (else a cell array); default the first point array.
+      .png: 8 bits over black (--alpha: RGBA); .exr: float RGBA, premultiplied.
   gatun --help
 
 A progress bar is drawn on stderr when it is a terminal.
@@ -796,6 +808,10 @@ int Run(int argc, char* argv[])
     return ParseArguments(argc, argv, "--commands --no-order --tetrahedralize ", 1, args)
       ? Info(args)
       : ExitError;
+  }
+  if (command == "render")
+  {
+    return gatunRender(argc, argv);
   }
   if (command == "verify")
   {
