@@ -244,3 +244,46 @@ if(GATUN_BENCHMARK_TEST)
       --mesh tetgen_holed_bench --mesh curv_large_f32 --temp "${GATUN_TEST_TEMP}/benchmark"
     LABELS "benchmark" TIMEOUT 1800)
 endif()
+
+# ---------------------------------------------------------------- rendering
+# vtkGatunStreamingRayCaster in a real vtkRenderWindow, which needs X: under `xvfb-run -a` with
+# a 24-bit screen (its default is 8 bits), or skipped with a message when xvfb-run is missing.
+# These tests share one lock so two Xvfb servers are never started at once by this ctest
+# (xvfb-run -a can pick the same display number twice). `gatun render` needs no X at all.
+find_program(GATUN_XVFB_RUN xvfb-run)
+if(GATUN_XVFB_RUN)
+  set(_gatun_x "${GATUN_XVFB_RUN}" -a -s "-screen 0 1280x1024x24")
+else()
+  set(_gatun_x bash -c
+    "echo 'xvfb-run not found (apt-get install xvfb xauth): skipping this rendering test'; exit ${GATUN_SKIP_CODE}"
+    --)
+endif()
+add_executable(TestGatunStreamingRayCaster Cxx/TestGatunStreamingRayCaster.cxx)
+target_link_libraries(TestGatunStreamingRayCaster PRIVATE
+  gatunTestSupport Gatun::vtkGatun gatun_core VTK::CommonTransforms VTK::FiltersGeneral
+  VTK::FiltersSources VTK::IOImage
+  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2)
+target_compile_options(TestGatunStreamingRayCaster PRIVATE -Wall -Wextra)
+vtk_module_autoinit(TARGETS TestGatunStreamingRayCaster
+  MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+set(_gatun_render_tests)
+foreach(_check image engine vtk depth file errors)
+  gatun_add_test(gatun.render.mapper.${_check}
+    COMMAND ${_gatun_x} $<TARGET_FILE:TestGatunStreamingRayCaster> ${_check}
+      --temp "${GATUN_TEST_TEMP}/render-${_check}"
+    LABELS "render")
+  list(APPEND _gatun_render_tests gatun.render.mapper.${_check})
+endforeach()
+gatun_add_test(gatun.render.cli
+  COMMAND $<TARGET_FILE:TestGatunStreamingRayCaster> cli --gatun ${_gatun_cli}
+    --temp "${GATUN_TEST_TEMP}/render-cli"
+  LABELS "render;cli")
+gatun_add_test(gatun.example.render.cxx
+  COMMAND ${_gatun_x} $<TARGET_FILE:RenderGtn> "${GATUN_TEST_TEMP}/example_render_cxx.png"
+  LABELS "examples;render")
+gatun_add_test(gatun.example.render.python
+  COMMAND ${_gatun_x} /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Examples/Python/render_gtn.py"
+    "${GATUN_TEST_TEMP}/example_render_py.png"
+  LABELS "examples;python;render" ENVIRONMENT "PYTHONPATH=${GATUN_PYTHONPATH}")
+list(APPEND _gatun_render_tests gatun.example.render.cxx gatun.example.render.python)
+set_tests_properties(${_gatun_render_tests} PROPERTIES RESOURCE_LOCK gatun_xvfb)
