@@ -45,11 +45,6 @@
 
 namespace
 {
-// gatun::renderStream cannot take cell scalars yet: it reads the boundary crossings' scalars
-// from a point array (crashing when none is selected) and interpolates between neighbouring
-// cells' values along each ray. Until it can, cell scalars are refused with an error.
-constexpr bool kEngineTakesCellScalars = false;
-
 // Functions that are not piecewise linear in RGB are sampled at this many points.
 constexpr int kTransferSamples = 1024;
 
@@ -466,6 +461,7 @@ void vtkGatunStreamingRayCaster::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   this->LastRenderSucceeded = 0;
   this->TetsDecoded = this->TetsTouched = this->TetsSkipped = this->TetsForced = 0;
+  this->TetsFreedAtOnce = 0;
   this->PeakLiveTets = this->PeakLiveFaces = this->PeakRaysInFlight = this->PeakBytes = 0;
   this->RaysDropped = 0;
   this->FirstPartialSeconds = this->TotalSeconds = 0.0;
@@ -739,12 +735,6 @@ void vtkGatunStreamingRayCaster::RenderInternal(
   {
     return;
   }
-  if (frame.Scalar.cellData && !kEngineTakesCellScalars)
-  {
-    vtkErrorMacro("Cell scalars cannot be rendered yet (the Gatun engine takes point scalars "
-                  "only); choose a point array.");
-    return;
-  }
 
   // The camera, in the volume's own coordinates.
   int width = 0, height = 0, x0 = 0, y0 = 0;
@@ -908,6 +898,7 @@ void vtkGatunStreamingRayCaster::RenderInternal(
   this->TetsDecoded = counters.tetsDecoded;
   this->TetsTouched = counters.tetsTouched;
   this->TetsSkipped = counters.tetsSkipped;
+  this->TetsFreedAtOnce = counters.tetsFreedAtOnce;
   this->TetsForced = counters.tetsForced;
   this->PeakLiveTets = counters.peakLiveTets;
   this->PeakLiveFaces = counters.peakLiveFaces;
@@ -1077,6 +1068,7 @@ void vtkGatunStreamingRayCaster::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TetsDecoded: " << this->TetsDecoded << "\n";
   os << indent << "TetsTouched: " << this->TetsTouched << "\n";
   os << indent << "TetsSkipped: " << this->TetsSkipped << "\n";
+  os << indent << "TetsFreedAtOnce: " << this->TetsFreedAtOnce << "\n";
   os << indent << "TetsForced: " << this->TetsForced << "\n";
   os << indent << "PeakLiveTets: " << this->PeakLiveTets << "\n";
   os << indent << "PeakLiveFaces: " << this->PeakLiveFaces << "\n";

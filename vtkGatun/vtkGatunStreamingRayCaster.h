@@ -20,8 +20,7 @@
  *
  * The scalar is chosen like every VTK volume mapper does (ScalarMode, ArrayAccessMode,
  * ArrayId / ArrayName; the active point scalars, else the active cell scalars by default),
- * point or cell data, component 0 (cell scalars are refused with an error for now: the core
- * engine does not handle them yet). When streaming from a file, where no dataset exists, the
+ * point or cell data (constant over each tetrahedron), component 0. When streaming from a file, where no dataset exists, the
  * file's arrays stand in for the dataset's: "default" means the file's first point array, else
  * its first cell array (the file does not say which array was active), and an ArrayName or
  * ArrayId picks a point (or cell) array of the file.
@@ -167,13 +166,16 @@ public:
   ///@{
   /**
    * What the last render did (zeros before the first). Tetrahedra "touched" had a ray through
-   * them, "skipped" none; the peaks are of tetrahedra, faces and ray ends alive at once and of
+   * them, "skipped" none (touched + skipped = decoded); "freed at once" are the skipped ones
+   * proven unreachable by their classification, "forced" were processed at the end without
+   * being ready; the peaks are of tetrahedra, faces and ray ends alive at once and of
    * the engine's bytes; FirstPartialSeconds is the time until the first ray was finished,
    * TotalSeconds the engine's whole time; RaysDropped must be 0.
    */
   vtkGetMacro(TetsDecoded, vtkTypeUInt64);
   vtkGetMacro(TetsTouched, vtkTypeUInt64);
   vtkGetMacro(TetsSkipped, vtkTypeUInt64);
+  vtkGetMacro(TetsFreedAtOnce, vtkTypeUInt64);
   vtkGetMacro(TetsForced, vtkTypeUInt64);
   vtkGetMacro(PeakLiveTets, vtkTypeUInt64);
   vtkGetMacro(PeakLiveFaces, vtkTypeUInt64);
@@ -223,6 +225,7 @@ protected:
   vtkTypeUInt64 TetsDecoded = 0;
   vtkTypeUInt64 TetsTouched = 0;
   vtkTypeUInt64 TetsSkipped = 0;
+  vtkTypeUInt64 TetsFreedAtOnce = 0;
   vtkTypeUInt64 TetsForced = 0;
   vtkTypeUInt64 PeakLiveTets = 0;
   vtkTypeUInt64 PeakLiveFaces = 0;

@@ -9,14 +9,14 @@
 //   engine   the mapper's image equals the same scene rendered by the core engine directly,
 //            composited over the same background, within 1/255 (the mapper draws 1:1):
 //            perspective from two sides, parallel, a viewport away from the window's origin,
-//            and a volume matrix (against the engine on the transformed grid)
+//            a volume matrix (against the engine on the transformed grid), cell scalars
 //   vtk      the same scene through vtkUnstructuredGridVolumeRayCastMapper (linear integrator):
 //            prints max / RMS differences, asserts only a loose bound (VTK's known defects)
 //   depth    an opaque sphere in front of the volume hides it; a sphere inside the volume
 //            matches the engine with analytic per-pixel depth limits
 //   file     streaming from a .gtn (SetFileName, and a vtkGatunReader as producer, which must
-//            not decode) gives the same image as the unstructured-grid input; cell scalars are
-//            refused with an error (the engine does not take them yet)
+//            not decode) gives the same image as the unstructured-grid input, for point and
+//            cell scalars
 //   errors   a missing, corrupt or truncated file, a directory, a missing array, hexahedra,
 //            no scalars: errors naming the problem, no crash, and rendering works afterwards
 //   cli      `gatun render` writes PNGs of the requested size (read back with vtkPNGReader)
@@ -34,6 +34,7 @@
 #include <vtkCellData.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
+#include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkMath.h>
 #include <vtkNew.h>
@@ -119,7 +120,27 @@ struct ErrorLog
 vtkSmartPointer<vtkUnstructuredGrid> TestGrid()
 {
   // 12 x 10 x 8 points of a warped annular sector, 5 tetrahedra per hexahedron: 3465 tetrahedra.
-  return gatuntest::MakeCurvilinear(12, 10, 8, false);
+  // Point scalars "density" (active); cell arrays "block" and "meandensity" (the mean density of
+  // each tetrahedron's vertices, in the same range as density for the same transfer function).
+  vtkSmartPointer<vtkUnstructuredGrid> grid = gatuntest::MakeCurvilinear(12, 10, 8, false);
+  vtkDataArray* density = grid->GetPointData()->GetScalars();
+  vtkNew<vtkFloatArray> mean;
+  mean->SetName("meandensity");
+  mean->SetNumberOfTuples(grid->GetNumberOfCells());
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
+  {
+    vtkIdType n = 0;
+    const vtkIdType* ids = nullptr;
+    grid->GetCellPoints(c, n, ids);
+    double sum = 0;
+    for (vtkIdType k = 0; k < n; ++k)
+    {
+      sum += density->GetTuple1(ids[k]);
+    }
+    mean->SetValue(c, static_cast<float>(sum / n));
+  }
+  grid->GetCellData()->AddArray(mean);
+  return grid;
 }
 
 // Colour and opacity nodes at the same scalars (VTK's integrators only split at colour nodes).
@@ -296,10 +317,12 @@ gatun::Camera EngineCamera(vtkRenderer* renderer)
 }
 
 bool EngineRender(const std::vector<uint8_t>& bytes, const gatun::Camera& cam,
-  const std::vector<float>& depthLimit, gatun::Image& image)
+  const std::vector<float>& depthLimit, gatun::Image& image, bool cellScalars = false)
 {
   gatun::StreamOptions so;
-  so.pointArrays = { "density" };
+  (cellScalars ? so.cellArrays : so.pointArrays) = { cellScalars ? "meandensity" : "density" };
+  gatun::ScalarSelection selection;
+  selection.cellData = cellScalars;
   gatun::TetStream stream;
   gatun::Status s = stream.open(bytes.data(), bytes.size(), so);
   gatun::RenderOptions options;
@@ -307,8 +330,8 @@ bool EngineRender(const std::vector<uint8_t>& bytes, const gatun::Camera& cam,
   gatun::RenderCounters counters;
   if (s)
   {
-    s = gatun::renderStream(stream, gatun::ScalarSelection{}, cam, EngineTransferFunction(),
-      options, image, &counters);
+    s = gatun::renderStream(stream, selection, cam, EngineTransferFunction(), options, image,
+      &counters);
   }
   if (!s)
   {
@@ -496,9 +519,10 @@ int CheckEngine()
   moved->Update();
   const std::string movedGtn = Temp + "/engine_moved.gtn";
   WriteGtn(vtkUnstructuredGrid::SafeDownCast(moved->GetOutput()), movedGtn);
-  const char* names[5] = { "perspective", "perspective, other side", "parallel",
-    "perspective, viewport not at the origin", "volume matrix (rotation, translation, scale 1.3)" };
-  for (int view = 0; view < 5; ++view)
+  const char* names[6] = { "perspective", "perspective, other side", "parallel",
+    "perspective, viewport not at the origin", "volume matrix (rotation, translation, scale 1.3)",
+    "cell scalars" };
+  for (int view = 0; view < 6; ++view)
   {
     scene.ObliqueCamera();
     vtkCamera* c = scene.Renderer->GetActiveCamera();
@@ -533,12 +557,19 @@ int CheckEngine()
       c->OrthogonalizeViewUp();
       scene.Renderer->ResetCameraClippingRange();
     }
+    if (view == 5)
+    {
+      scene.Volume->SetUserTransform(nullptr);
+      mapper->SetScalarModeToUseCellFieldData();
+      mapper->SelectScalarArray("meandensity");
+      scene.ObliqueCamera();
+    }
     const RGBImage background = BackgroundOf(scene);
     scene.Window->Render();
     const RGBImage shown = Capture(scene.Window);
     gatun::Image engine;
     if (!EngineRender(ReadBytes(view == 4 ? movedGtn : gtn), EngineCamera(scene.Renderer), {},
-          engine))
+          engine, view == 5))
     {
       Check(false, "engine render");
       return 1;
@@ -589,6 +620,23 @@ int CheckVTK()
   Check(CountNonBackground(b, background) > 1000, "VTK's mapper drew something");
   Check(d.Rms < 12.0 / 255, "RMS difference below 12/255 (VTK stretches, truncates and "
                             "mishandles edge-on faces; see the notes)");
+
+  // Cell scalars: VTK's homogeneous integrator (its default for cell data) against ours.
+  mapper->SetScalarModeToUseCellFieldData();
+  mapper->SelectScalarArray("meandensity");
+  vtkMapper->SetScalarModeToUseCellFieldData();
+  vtkMapper->SelectScalarArray("meandensity");
+  vtkMapper->SetRayIntegrator(nullptr);
+  ours.Window->Render();
+  theirs.Window->Render();
+  const RGBImage ac = Capture(ours.Window), bc = Capture(theirs.Window);
+  MaybeSave(ac, "vtk_ours_cells");
+  MaybeSave(bc, "vtk_theirs_cells");
+  const Difference dc = Compare(ac, bc, 8);
+  std::cout << "  cell scalars vs VTK (homogeneous integrator): max " << dc.Max << "/255, RMS "
+            << dc.Rms * 255 << "/255, " << dc.Over << " channels off by more than 8\n";
+  Check(CountNonBackground(bc, background) > 1000 && dc.Rms < 12.0 / 255,
+    "cell scalars: RMS difference below 12/255");
   return Failures ? 1 : 0;
 }
 
@@ -835,19 +883,26 @@ int CheckFile()
     "a vtkGatunReader input streams its file: same image");
   Check(reader->GetLastNumberOfTetrahedra() == 0, "the reader did not decode the mesh");
 
-  // A cell array by name: found in the file, but refused with an error (the engine takes point
-  // scalars only for now; it crashed on cell scalars), never a crash.
+  // A cell array by name, from the file and from the grid: the same image.
   fromFile->SetScalarModeToUseCellFieldData();
-  fromFile->SelectScalarArray("block");
+  fromFile->SelectScalarArray("meandensity");
   double cellRange[2] = { 0, 0 };
   Check(fromFile->ComputeScalarRange(cellRange) == 1 && cellRange[1] > cellRange[0],
-    "ComputeScalarRange streams the cell array 'block'");
+    "ComputeScalarRange streams the cell array 'meandensity'");
+  fromGrid->SetScalarModeToUseCellFieldData();
+  fromGrid->SelectScalarArray("meandensity");
+  scene.Volume->SetMapper(fromGrid);
+  scene.Window->Render();
+  const RGBImage cellReference = Capture(scene.Window);
   scene.Volume->SetMapper(fromFile);
   log.Messages.clear();
   scene.Window->Render();
-  Check(fromFile->GetLastRenderSucceeded() == 0 &&
-      log.All().find("Cell scalars") != std::string::npos,
-    "cell scalars are refused with an error, no crash (" + log.All() + ")");
+  const RGBImage cellFile = Capture(scene.Window);
+  const Difference dc = Compare(cellReference, cellFile, 1);
+  std::cout << "  cell scalars, SetFileName vs grid input: max " << dc.Max << "/255\n";
+  Check(fromFile->GetLastRenderSucceeded() == 1 && fromGrid->GetNumberOfEncodes() == 2 &&
+      log.Messages.empty() && dc.Max <= 1 && CountNonBackground(cellFile, background) > 1000,
+    "cell scalars stream from the file like from the grid (" + log.All() + ")");
   double pointRange[2] = { 0, 0 };
   fromFile->SetScalarModeToDefault();
   Check(fromFile->ComputeScalarRange(pointRange) == 1 && std::abs(pointRange[0] - grid->GetPointData()->GetScalars()->GetRange()[0]) < 1e-6 &&
@@ -997,6 +1052,23 @@ int CheckCLI(const std::string& gatun)
   }
   Check(image && dims[0] == 64 && dims[1] == 80 && image->GetNumberOfScalarComponents() == 4,
     "--alpha gives a 64x80 RGBA PNG");
+  const std::string cells = Temp + "/cli_cells.png";
+  Check(RunCommand("'" + gatun + "' render '" + gtn + "' '" + cells +
+          "' --size 96 64 --array meandensity --elevation -30") == 0,
+    "gatun render of a cell array exits 0");
+  image = ReadPNG(cells);
+  long cellLit = 0;
+  if (image)
+  {
+    image->GetDimensions(dims);
+    auto* s = vtkUnsignedCharArray::SafeDownCast(image->GetPointData()->GetScalars());
+    for (vtkIdType p = 0; s && p < s->GetNumberOfTuples(); ++p)
+    {
+      cellLit += (s->GetValue(3 * p) + s->GetValue(3 * p + 1) + s->GetValue(3 * p + 2)) > 6 ? 1 : 0;
+    }
+  }
+  Check(image && dims[0] == 96 && dims[1] == 64 && cellLit > 96 * 64 / 20,
+    "the cell-array PNG is 96x64 and not blank");
   Check(RunCommand("'" + gatun + "' render '" + gtn + "' '" + exr + "' --size 32 32") == 0 &&
       std::filesystem::file_size(exr) > 100,
     ".exr output");

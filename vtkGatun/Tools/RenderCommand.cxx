@@ -542,11 +542,6 @@ int gatunRender(int argc, char** argv)
   {
     return RenderFail(a.in, problem);
   }
-  if (cell)
-  {
-    // The engine takes point scalars only for now (cell scalars: see vtkGatunStreamingRayCaster).
-    return RenderFail(a.in, "'" + name + "' is a cell array; only point arrays can be rendered");
-  }
   gatun::StreamOptions streamOptions;
   (cell ? streamOptions.cellArrays : streamOptions.pointArrays).push_back(name);
   double range[2] = { a.range[0], a.range[1] };
