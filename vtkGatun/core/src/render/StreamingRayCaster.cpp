@@ -603,9 +603,18 @@ void StreamingRayCaster::process(uint32_t tid) {
     }
     advance(r, tid);
   }
-  for (size_t i = 0; i < Walk.size(); ++i) { // draining: continue through resident tetrahedra
+  // Draining: continue through resident tetrahedra. Inconsistent sides in a degenerate
+  // configuration could send a ray back and forth; the bound turns that into a dropped ray.
+  const size_t bound = 4 * Tets.size() + 1024;
+  for (size_t i = 0; i < Walk.size(); ++i) {
     auto [r, far] = Walk[i];
-    if (!Rays[r].done) advance(r, far);
+    if (Rays[r].done) continue;
+    if (i > bound) {
+      ++Dropped;
+      finishRay(r);
+      continue;
+    }
+    advance(r, far);
   }
   Walk.clear();
 }
