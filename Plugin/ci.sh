@@ -34,7 +34,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   fi
   export DEBIAN_FRONTEND=noninteractive
   apt-get update
-  apt-get install -y "${missing[@]}"
+  apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 if dpkg-query -W -f='${Status}' python3-paraview 2>/dev/null | grep -q "install ok installed"; then
   echo "Plugin/ci.sh: note: python3-paraview is installed (it conflicts with python3-vtk9, which the main build needs)"
