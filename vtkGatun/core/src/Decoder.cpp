@@ -32,17 +32,6 @@ std::vector<uint8_t> scatter(const std::vector<uint8_t>& in, const std::vector<u
   return out;
 }
 
-DataArray makeArray(const ArrayDescriptor& d) {
-  DataArray a;
-  a.name = d.name;
-  a.hasName = d.hasName;
-  a.type = d.type;
-  a.typeHint = d.typeHint;
-  a.components = d.components;
-  a.componentNames = d.componentNames;
-  return a;
-}
-
 template <typename Dec>
 std::vector<uint8_t> takeValues(Dec& dec, bool keep, const std::vector<uint32_t>& order, size_t tupleBytes) {
   // Predictive arrays are in decode order; generic ones already in storage order.
@@ -65,7 +54,7 @@ Status assemble(TetStream::Impl& s, Mesh& mesh) {
   if (keep && !isPermutation(s.OrigOf, M.points)) return {StatusCode::Corrupt, "the original point order is not a permutation"};
   if (keep && !isPermutation(s.TetOrig, M.tets)) return {StatusCode::Corrupt, "the original cell order is not a permutation"};
   mesh = Mesh{};
-  mesh.points = makeArray(M.coordinates);
+  mesh.points = emptyArray(M.coordinates);
   mesh.points.bytes = takeValues(s.Geometry, keep, s.OrigOf, 3 * scalarSize(M.coordinates.type));
   mesh.tets.resize(size_t(M.tets) * 4);
   for (size_t t = 0; t < size_t(M.tets); ++t) {
@@ -77,13 +66,13 @@ Status assemble(TetStream::Impl& s, Mesh& mesh) {
   }
   for (size_t i = 0; i < s.PointArrays.size(); ++i) {
     const auto& d = M.pointArrays[s.PointArrayIds[i]];
-    DataArray a = makeArray(d);
+    DataArray a = emptyArray(d);
     a.bytes = takeValues(s.PointArrays[i], keep, s.OrigOf, d.components * scalarSize(d.type));
     mesh.pointData.arrays.push_back(std::move(a));
   }
   for (size_t i = 0; i < s.CellArrays.size(); ++i) {
     const auto& d = M.cellArrays[s.CellArrayIds[i]];
-    DataArray a = makeArray(d);
+    DataArray a = emptyArray(d);
     // Cell arrays are always in stream order.
     a.bytes = keep ? scatter(s.CellArrays[i].bytes(), s.TetOrig, d.components * scalarSize(d.type))
                    : std::move(s.CellArrays[i].bytes());

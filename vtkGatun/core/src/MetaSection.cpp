@@ -58,6 +58,17 @@ ArrayDescriptor describe(const DataArray& a) {
   return d;
 }
 
+DataArray emptyArray(const ArrayDescriptor& d) {
+  DataArray a;
+  a.name = d.name;
+  a.hasName = d.hasName;
+  a.type = d.type;
+  a.typeHint = d.typeHint;
+  a.components = d.components;
+  a.componentNames = d.componentNames;
+  return a;
+}
+
 void writeMeta(const Meta& m, std::vector<uint8_t>& out) {
   ByteWriter w(out);
   w.u64(m.points);
@@ -136,13 +147,7 @@ Status parseFieldData(const uint8_t* data, size_t size, uint32_t count, std::vec
   for (uint32_t i = 0; i < count; ++i) {
     ArrayDescriptor d;
     if (!readDescriptor(r, d, true)) return {StatusCode::Corrupt, "invalid field data array"};
-    DataArray a;
-    a.name = d.name;
-    a.hasName = d.hasName;
-    a.type = d.type;
-    a.typeHint = d.typeHint;
-    a.components = d.components;
-    a.componentNames = d.componentNames;
+    DataArray a = emptyArray(d);
     uint64_t n = r.u64();
     if (!r.ok() || n > r.remaining()) return {StatusCode::Corrupt, "invalid field data array size"};
     if (a.type == ScalarType::String) {

@@ -40,6 +40,8 @@ struct Meta {
 };
 
 ArrayDescriptor describe(const DataArray& a);
+/// An array with the descriptor's name, type and components, and no values yet.
+DataArray emptyArray(const ArrayDescriptor& d);
 void writeMeta(const Meta& m, std::vector<uint8_t>& out);
 Status parseMeta(const uint8_t* data, size_t size, Meta& m);
 

@@ -1,20 +1,11 @@
 // Pixel rays for the public Camera (VTK conventions, see gatun/Render.h).
 #include "gatun/Render.h"
 
+#include "VectorMath.h"
+
 #include <cmath>
 
 namespace gatun {
-namespace {
-void normalize(double v[3]) {
-  double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  if (n > 0) for (int k = 0; k < 3; ++k) v[k] /= n;
-}
-void cross(const double a[3], const double b[3], double c[3]) {
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
-} // namespace
 
 Ray rayForPixel(const Camera& c, int i, int j) {
   double f[3] = {c.focalPoint[0] - c.position[0], c.focalPoint[1] - c.position[1], c.focalPoint[2] - c.position[2]};

@@ -1,4 +1,5 @@
 #include "StreamingRayCaster.h"
+#include "VectorMath.h"
 
 #include <algorithm>
 #include <condition_variable>
@@ -22,16 +23,6 @@ namespace {
 // not run exactly through vertices and along edges (Plucker.h resolves what remains exact).
 constexpr double kJitterX = 0.7071067811865476e-6, kJitterY = 0.5773502691896258e-6;
 
-void normalize(double v[3]) {
-  double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  if (n > 0) for (int k = 0; k < 3; ++k) v[k] /= n;
-}
-void cross(const double a[3], const double b[3], double c[3]) {
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
-double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // Faces of tetrahedron (0,1,2,3) with the orientation induced by its vertex order: face k omits k.
 const int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
