@@ -111,32 +111,44 @@ set_tests_properties(gatun.meshes.list PROPERTIES LABELS "generate")
 gatun_add_test(gatun.comparators COMMAND $<TARGET_FILE:TestGatunComparators> LABELS "vtk")
 
 # ---------------------------------------------------------------- VTK writer/reader round trips
+# Each test has its own scratch directory: tests of one mesh run at the same time under ctest -j,
+# and meshes made on the fly (TetGen) are generated into it.
+function(gatun_vtk_scratch _dir)
+  file(MAKE_DIRECTORY "${GATUN_TEST_TEMP}/${_dir}")
+endfunction()
 foreach(_mesh IN LISTS GATUN_TET_MESHES GATUN_MEMORY_ONLY_MESHES)
+  gatun_vtk_scratch("vtk.${_mesh}.order")
   gatun_add_test(gatun.vtk.${_mesh}.order
-    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}"
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}/vtk.${_mesh}.order"
     LABELS "vtk")
+  gatun_vtk_scratch("vtk.${_mesh}.noorder")
   gatun_add_test(gatun.vtk.${_mesh}.noorder
-    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}" --no-order
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}/vtk.${_mesh}.noorder" --no-order
     LABELS "vtk")
 endforeach()
 foreach(_mesh curv_medium_f32 delaunay_small edge_arrays)
+  gatun_vtk_scratch("vtk.${_mesh}.nogeneric")
   gatun_add_test(gatun.vtk.${_mesh}.nogeneric
-    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}" --no-generic
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}/vtk.${_mesh}.nogeneric" --no-generic
     LABELS "vtk")
 endforeach()
 foreach(_mesh IN LISTS GATUN_LARGE_MESHES)
+  gatun_vtk_scratch("vtk.${_mesh}.order")
   gatun_add_test(gatun.vtk.${_mesh}.order
-    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}" --quick
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}/vtk.${_mesh}.order" --quick
     LABELS "vtk;large" TIMEOUT 600)
+  gatun_vtk_scratch("vtk.${_mesh}.noorder")
   gatun_add_test(gatun.vtk.${_mesh}.noorder
-    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}" --quick --no-order
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}/vtk.${_mesh}.noorder" --quick --no-order
     LABELS "vtk;large" TIMEOUT 600)
 endforeach()
+gatun_vtk_scratch("vtk.combustor.order")
 gatun_add_test(gatun.vtk.combustor.order
-  COMMAND $<TARGET_FILE:TestGatunRoundTrip> --combustor "${GATUN_COMBUSTOR_DIR}" --temp "${GATUN_TEST_TEMP}"
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --combustor "${GATUN_COMBUSTOR_DIR}" --temp "${GATUN_TEST_TEMP}/vtk.combustor.order"
   LABELS "vtk;combustor")
+gatun_vtk_scratch("vtk.combustor.noorder")
 gatun_add_test(gatun.vtk.combustor.noorder
-  COMMAND $<TARGET_FILE:TestGatunRoundTrip> --combustor "${GATUN_COMBUSTOR_DIR}" --temp "${GATUN_TEST_TEMP}" --no-order
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --combustor "${GATUN_COMBUSTOR_DIR}" --temp "${GATUN_TEST_TEMP}/vtk.combustor.noorder" --no-order
   LABELS "vtk;combustor")
 
 # ---------------------------------------------------------------- non-tetrahedral input
