@@ -152,7 +152,6 @@ Status readHeader(const uint8_t* data, size_t size, bool verifyChecksums, Meta& 
 }
 
 Status TetStream::Impl::open(const uint8_t* data, size_t size, const StreamConfig& cfg) {
-  Data = data;
   std::vector<SectionView> sections;
   St = readHeader(data, size, cfg.verifyChecksums, M, sections, Info);
   if (!St) return fail(St.code(), St.message());

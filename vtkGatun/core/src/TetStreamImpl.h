@@ -86,7 +86,6 @@ private:
   uint64_t PeelTotal = 0, RawDone = 0;
   bool TailDone = false, RetainTets = false;
   uint64_t WorkBudget = 0;
-  const uint8_t* Data = nullptr;
 };
 
 } // namespace gatun

@@ -626,7 +626,6 @@ void StreamingRayCaster::drainQueue() {
 /// rounding in a degenerate configuration). Process them anyway, but keep them resident, so
 /// rays reaching them later still walk through them.
 void StreamingRayCaster::forceRemaining() {
-  Draining = true;
   for (uint32_t id = 0; id < Tets.size(); ++id) {
     if (!Tets[id].alive || Tets[id].resident) continue;
     ++C.tetsForced;

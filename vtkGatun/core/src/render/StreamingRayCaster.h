@@ -142,7 +142,6 @@ private:
   std::unordered_map<FaceKey, uint32_t, FaceKeyHash> Pending; // faces waiting for their other tet
   uint32_t Stamp = 0;
   uint64_t LiveTetCount = 0, LiveFaceCount = 0, RaysInFlight = 0, Dropped = 0;
-  bool Draining = false;
   RenderCounters C;
   std::chrono::steady_clock::time_point Start;
   bool FirstDone = false;
