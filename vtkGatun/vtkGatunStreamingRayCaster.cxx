@@ -76,6 +76,26 @@ void AddUnclampedEnds(std::vector<double>& xs, std::vector<Y>& ys, const Y& zero
   ys.push_back(zero);
 }
 
+
+// A transfer function that is not piecewise linear in RGB between its nodes (HSV/Lab colour
+// space, midpoints, sharpness, range colours) is re-sampled at kTransferSamples points instead.
+template <typename Y, typename Eval>
+void Resample(double lo, double hi, std::vector<double>& xs, std::vector<Y>& ys, Eval&& eval)
+{
+  xs.clear();
+  ys.clear();
+  for (int i = 0; i < kTransferSamples; ++i)
+  {
+    const double x = lo + (hi - lo) * i / (kTransferSamples - 1);
+    if (!xs.empty() && !(x > xs.back()))
+    {
+      continue;
+    }
+    xs.push_back(x);
+    ys.push_back(eval(x));
+  }
+}
+
 void OpacityFromVTK(vtkPiecewiseFunction* f, std::vector<double>& xs, std::vector<double>& ys)
 {
   xs.clear();
@@ -99,19 +119,7 @@ void OpacityFromVTK(vtkPiecewiseFunction* f, std::vector<double>& xs, std::vecto
   }
   if (!linear)
   {
-    const double lo = xs.front(), hi = xs.back();
-    xs.clear();
-    ys.clear();
-    for (int i = 0; i < kTransferSamples; ++i)
-    {
-      const double x = lo + (hi - lo) * i / (kTransferSamples - 1);
-      if (!xs.empty() && !(x > xs.back()))
-      {
-        continue;
-      }
-      xs.push_back(x);
-      ys.push_back(f->GetValue(x));
-    }
+    Resample(xs.front(), xs.back(), xs, ys, [f](double x) { return f->GetValue(x); });
   }
   if (!f->GetClamping())
   {
@@ -144,21 +152,11 @@ void ColorFromVTK(vtkColorTransferFunction* f, std::vector<double>& xs,
   }
   if (!linear)
   {
-    const double lo = xs.front(), hi = xs.back();
-    xs.clear();
-    ys.clear();
-    for (int i = 0; i < kTransferSamples; ++i)
-    {
-      const double x = lo + (hi - lo) * i / (kTransferSamples - 1);
-      if (!xs.empty() && !(x > xs.back()))
-      {
-        continue;
-      }
+    Resample(xs.front(), xs.back(), xs, ys, [f](double x) {
       double rgb[3];
       f->GetColor(x, rgb);
-      xs.push_back(x);
-      ys.push_back({ rgb[0], rgb[1], rgb[2] });
-    }
+      return std::array<double, 3>{ rgb[0], rgb[1], rgb[2] };
+    });
   }
   if (!f->GetClamping())
   {
