@@ -6,7 +6,11 @@ volume mapper of ParaView's unstructured-grid volume representation).
 Checks that unstructured grids offer "Gatun Volume", that it renders with
 vtkGatunStreamingRayCaster (not a fallback mapper), that the image is not blank and that it
 matches ParaView's own "Volume" (Projected tetra) rendering of the same mesh, colour map and
-opacity: mean channel difference under 3/255 and at most 0.5% of the pixels off by more than 16.
+opacity: mean channel difference under 3/255 and at most 0.5% of the pixels off by more than 16;
+and, in the same run, with VTK's vtkUnstructuredGridVolumeRayCastMapper ("Bunyk ray cast"):
+max, mean and RMS per channel reported, bounded as drawn and after displacing the Gatun image the
+way VTK's ray cast image reaches the screen (see the bounds below and
+gatun_sample.as_vtk_ray_cast_displays).
 """
 import os
 import sys
@@ -16,6 +20,19 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from paraview import simple  # noqa: E402
 
 import gatun_sample  # noqa: E402
+
+# Bounds against Bunyk, in levels of 255 (measured on this scene: as drawn, mean 1.3-1.5 and
+# 1.04% of the pixels off by more than 16; displaced, mean 0.76-1.11, RMS 1.5-2.0, 7 pixels).
+# As drawn, VTK's half-pixel corner rays and W/(W-1) texture stretch shift edges: bounded loosely.
+BUNYK_RAW_MEAN = 2.5
+BUNYK_RAW_FAR_FRACTION = 0.02
+# Displaced the same way, what is left is VTK's optics: colours truncated to 8 bits (about 0.5
+# on average), the 128x128x256 pre-integration table with nearest lookup (the default
+# integrator for point scalars), screen-space barycentric interpolation, and a few NaN or
+# far-plane samples on faces seen edge-on (the isolated pixels off by up to 64).
+BUNYK_MEAN = 1.6
+BUNYK_RMS = 3.0
+BUNYK_FAR_FRACTION = 0.0005
 
 plugin, scratch = sys.argv[1], sys.argv[2]
 os.makedirs(scratch, exist_ok=True)
@@ -64,11 +81,40 @@ n = len(gatun)
 lit = gatun_sample.lit_pixels(gatun)
 assert lit > 0.05 * n, "Gatun Volume image is (nearly) blank: %d of %d pixels lit" % (lit, n)
 assert gatun_sample.lit_pixels(reference) > 0.05 * n, "reference image is blank"
-diffs = [max(abs(a - b) for a, b in zip(p, q)) for p, q in zip(gatun, reference)]
-mean = sum(diffs) / float(n)
-far = sum(1 for d in diffs if d > 16)
+stats = gatun_sample.compare(gatun, reference)
+mean = sum(stats["pixel"]) / float(n)
+far = sum(1 for d in stats["pixel"] if d > 16)
 print("Gatun Volume vs Projected tetra: %d of %d pixels lit, mean difference %.3f, max %d, "
-      "%d pixels off by more than 16" % (lit, n, mean, max(diffs), far))
+      "%d pixels off by more than 16" % (lit, n, mean, max(stats["pixel"]), far))
+print("  per channel: " + gatun_sample.describe(stats))
 assert mean < 3.0, "mean difference %.3f to Projected tetra" % mean
 assert far <= 0.005 * n, "%d pixels differ by more than 16 from Projected tetra" % far
+
+# The same scene with VTK's vtkUnstructuredGridVolumeRayCastMapper: ParaView 5.11 registers it
+# as "Bunyk ray cast" (vtkSIUnstructuredGridVolumeRepresentationProxy, sub-proxy
+# VolumeBunykMapper); checked below on the object that drew the image.
+display.SetRepresentationType("Volume")
+display.SelectMapper = "Bunyk ray cast"
+bunyk = gatun_sample.screenshot_rgb(view, os.path.join(scratch, "bunyk.png"))
+active = display.GetClientSideObject().GetActiveRepresentation()
+mapper = active.GetActiveVolumeMapper()
+assert mapper.GetClassName() == "vtkUnstructuredGridVolumeRayCastMapper", mapper.GetClassName()
+assert gatun_sample.lit_pixels(bunyk) > 0.05 * n, "Bunyk image is blank"
+raw = gatun_sample.compare(gatun, bunyk)
+raw_far = sum(1 for d in raw["pixel"] if d > 16)
+print("Gatun Volume vs Bunyk ray cast (%s), as drawn: %s; %d pixels (%.2f%%) off by more than 16"
+      % (mapper.GetClassName(), gatun_sample.describe(raw), raw_far, 100.0 * raw_far / n))
+# Most of that is VTK's display geometry (corner rays + the W/(W-1) texture stretch), which
+# moves every edge by up to half a pixel: compare with the Gatun image put on screen the same way.
+shifted = gatun_sample.as_vtk_ray_cast_displays(gatun, 400, 300)
+stats = gatun_sample.compare(shifted, bunyk)
+far = sum(1 for d in stats["pixel"] if d > 16)
+print("Gatun Volume (displaced like VTK's ray cast image) vs Bunyk: %s; %d pixels (%.2f%%) off "
+      "by more than 16" % (gatun_sample.describe(stats), far, 100.0 * far / n))
+assert raw_far <= BUNYK_RAW_FAR_FRACTION * n, "%d pixels differ by more than 16 from Bunyk" % raw_far
+for c, ch in enumerate("rgb"):
+    assert raw["mean"][c] < BUNYK_RAW_MEAN, "%s: mean difference %.3f to Bunyk" % (ch, raw["mean"][c])
+    assert stats["mean"][c] < BUNYK_MEAN, "%s: mean difference %.3f to displaced Bunyk" % (ch, stats["mean"][c])
+    assert stats["rms"][c] < BUNYK_RMS, "%s: RMS difference %.3f to displaced Bunyk" % (ch, stats["rms"][c])
+assert far <= BUNYK_FAR_FRACTION * n, "%d pixels differ by more than 16 from displaced Bunyk" % far
 print("all checks passed")

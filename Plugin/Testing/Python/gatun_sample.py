@@ -52,6 +52,57 @@ def screenshot_rgb(view, path):
             for i in range(scalars.GetNumberOfTuples())]
 
 
+def compare(a, b):
+    """Differences between two equal-size screenshots, in levels of 255: per channel (r, g, b)
+    the maximum, mean and RMS of |a - b|, and per pixel the largest channel difference."""
+    if len(a) != len(b):
+        raise ValueError("images of %d and %d pixels" % (len(a), len(b)))
+    n = float(len(a))
+    stats = {"max": [], "mean": [], "rms": []}
+    for c in range(3):
+        d = [abs(p[c] - q[c]) for p, q in zip(a, b)]
+        stats["max"].append(max(d))
+        stats["mean"].append(sum(d) / n)
+        stats["rms"].append((sum(x * x for x in d) / n) ** 0.5)
+    stats["pixel"] = [max(abs(x - y) for x, y in zip(p, q)) for p, q in zip(a, b)]
+    return stats
+
+
+def as_vtk_ray_cast_displays(pixels, width, height):
+    """`pixels` (a width x height image, rows bottom-up as vtkPNGReader gives them) as VTK's
+    vtkUnstructuredGridVolumeRayCastMapper would put the same picture on screen: its rays go
+    through pixel corners instead of centres (half a pixel), and vtkRayCastImageDisplayHelper
+    draws its image as a texture whose coordinates run from the first texel centre to the last
+    with linear filtering (stretched by W/(W-1), H/(H-1)). Screen pixel x then shows the
+    mapper's texel (x + 0.5)(W - 1)/W, i.e. the true image at that position minus half a pixel.
+    Bilinear, clamped at the borders."""
+    def source(i, n):
+        t = (i + 0.5) * (n - 1) / float(n) - 0.5
+        t = min(max(t, 0.0), n - 1.0)
+        i0 = min(int(t), n - 2) if n > 1 else 0
+        return i0, t - i0
+
+    xs = [source(x, width) for x in range(width)]
+    out = []
+    for y in range(height):
+        y0, fy = source(y, height)
+        row0, row1 = y0 * width, min(y0 + 1, height - 1) * width
+        for x0, fx in xs:
+            x1 = min(x0 + 1, width - 1)
+            a, b = pixels[row0 + x0], pixels[row0 + x1]
+            c, d = pixels[row1 + x0], pixels[row1 + x1]
+            out.append(tuple(int(round((1 - fy) * ((1 - fx) * a[k] + fx * b[k]) +
+                                       fy * ((1 - fx) * c[k] + fx * d[k]))) for k in range(3)))
+    return out
+
+
+def describe(stats):
+    """One line for the test log: max / mean / RMS per channel (r, g, b), in /255."""
+    return "; ".join("%s max %d mean %.3f rms %.3f" % (ch, stats["max"][c], stats["mean"][c],
+                                                        stats["rms"][c])
+                     for c, ch in enumerate("rgb"))
+
+
 def lit_pixels(pixels, threshold=8):
     """Pixels brighter than `threshold` in some channel (the tests render on black)."""
     return sum(1 for rgb in pixels if max(rgb) > threshold)
