@@ -52,7 +52,8 @@ if(_gatun_missing)
   message(WARNING "Gatun plugin: the pvbatch and GUI tests cannot run, missing:${_gatun_missing}")
   set(_gatun_display_tests GatunPlugin.Pvbatch GatunPlugin.GUI)
   if(GATUN_PLUGIN_VOLUME_MAPPER)
-    list(APPEND _gatun_display_tests GatunPlugin.PvbatchGatunVolume GatunPlugin.GUIGatunVolume)
+    list(APPEND _gatun_display_tests GatunPlugin.PvbatchGatunVolume GatunPlugin.GUIGatunVolume
+      GatunPlugin.ExamplePvbatch)
   endif()
   foreach(_test IN LISTS _gatun_display_tests)
     add_test(NAME ${_test} COMMAND sh -c "echo 'cannot run: missing${_gatun_missing}' >&2; exit 1")
@@ -80,7 +81,14 @@ else()
       COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/GUI/TestGatunGUI.sh"
         "${GATUN_PARAVIEW}" "${GATUN_PVBATCH}" "$<TARGET_FILE_DIR:GatunPlugin>"
         "${_gatun_scratch}/gui-gatun-volume" "${CMAKE_CURRENT_SOURCE_DIR}/GUI/apply-gatun-volume.xml")
-    set_tests_properties(GatunPlugin.PvbatchGatunVolume GatunPlugin.GUIGatunVolume PROPERTIES
+    # (5) The pvbatch example (Examples/ParaView), run as a user runs it.
+    add_test(NAME GatunPlugin.ExamplePvbatch
+      COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestGatunExample.sh"
+        "${GATUN_PVBATCH}" "${_gatun_plugin_file}"
+        "${PROJECT_SOURCE_DIR}/Examples/ParaView/render_gtn_pvbatch.py"
+        "${_gatun_scratch}/example-pvbatch")
+    set_tests_properties(GatunPlugin.PvbatchGatunVolume GatunPlugin.GUIGatunVolume
+      GatunPlugin.ExamplePvbatch PROPERTIES
       ENVIRONMENT "PYTHONPATH=${GATUN_PARAVIEW_PYTHONPATH}"
       TIMEOUT 300
       LABELS plugin)
