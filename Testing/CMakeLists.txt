@@ -298,4 +298,18 @@ gatun_add_test(gatun.example.render.python
     "${GATUN_TEST_TEMP}/example_render_py.png"
   LABELS "examples;python;render" ENVIRONMENT "PYTHONPATH=${GATUN_PYTHONPATH}")
 list(APPEND _gatun_render_tests gatun.example.render.cxx gatun.example.render.python)
+# vtkGatunReader's streaming-only output (no cells, field data naming the file) and the ray
+# caster streaming the file it names (ParaView's "Gatun Volume" relies on both).
+add_executable(TestGatunReaderStreaming Cxx/TestGatunReaderStreaming.cxx)
+target_link_libraries(TestGatunReaderStreaming PRIVATE
+  gatunTestSupport Gatun::vtkGatun VTK::FiltersCore VTK::RenderingCore VTK::RenderingOpenGL2
+  VTK::RenderingVolume VTK::RenderingVolumeOpenGL2)
+target_compile_options(TestGatunReaderStreaming PRIVATE -Wall -Wextra)
+vtk_module_autoinit(TARGETS TestGatunReaderStreaming
+  MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+gatun_add_test(gatun.render.reader_streaming
+  COMMAND ${_gatun_x} $<TARGET_FILE:TestGatunReaderStreaming>
+    --temp "${GATUN_TEST_TEMP}/render-reader-streaming"
+  LABELS "render;vtk")
+list(APPEND _gatun_render_tests gatun.render.reader_streaming)
 set_tests_properties(${_gatun_render_tests} PROPERTIES RESOURCE_LOCK gatun_xvfb)

@@ -5,10 +5,15 @@
 #include "vtkCallbackCommand.h"
 #include "vtkDataArraySelection.h"
 #include "vtkErrorCode.h"
+#include "vtkFieldData.h"
 #include "vtkInformation.h"
+#include "vtkInformationIntegerRequestKey.h"
 #include "vtkInformationVector.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStringArray.h"
+#include "vtkTypeInt64Array.h"
 #include "vtkUnstructuredGrid.h"
 
 #include "gatun/Decoder.h"
@@ -21,6 +26,26 @@ vtkStandardNewMacro(vtkGatunReader);
 
 namespace
 {
+// STREAMING_ONLY(): a request key whose value is stored in the output's information after each
+// execution (under the data key below) and compared with the next request. Unlike its base
+// class it reads a missing data key as 0 (the mesh), so asking an output made before anyone used
+// the key for the mesh does not execute the reader again.
+class vtkGatunStreamingOnlyKey : public vtkInformationIntegerRequestKey
+{
+public:
+  vtkGatunStreamingOnlyKey(vtkInformationIntegerKey* dataKey)
+    : vtkInformationIntegerRequestKey("STREAMING_ONLY", "vtkGatunReader")
+  {
+    this->DataKey = dataKey;
+  }
+
+  bool NeedToExecute(vtkInformation* pipelineInfo, vtkInformation* dobjInfo) override
+  {
+    const int made = dobjInfo->Has(this->DataKey) ? dobjInfo->Get(this->DataKey) : 0;
+    return made != pipelineInfo->Get(this);
+  }
+};
+
 // Names for a vtkDataArraySelection. Unnamed arrays cannot be selected by name: they are left
 // out of the selection and always read.
 std::vector<const char*> SelectableNames(const std::vector<gatun::ArrayInfo>& arrays)
@@ -84,6 +109,29 @@ std::vector<std::string> EnabledNames(vtkDataArraySelection* selection)
   return names;
 }
 } // namespace
+
+//------------------------------------------------------------------------------
+vtkInformationIntegerKey* vtkGatunReader::STREAMING_ONLY()
+{
+  // Created on first use and never deleted (a few bytes): the keys must outlive every
+  // vtkInformation that holds them, including ones destroyed during static destruction.
+  static vtkInformationIntegerKey* const key = new vtkGatunStreamingOnlyKey(
+    new vtkInformationIntegerKey("DATA_STREAMING_ONLY", "vtkGatunReader"));
+  return key;
+}
+
+//------------------------------------------------------------------------------
+const char* vtkGatunReader::GetStreamFileName(vtkDataObject* data)
+{
+  vtkFieldData* fields = data ? data->GetFieldData() : nullptr;
+  auto* names = vtkStringArray::SafeDownCast(
+    fields ? fields->GetAbstractArray(vtkGatunReader::GetStreamFileArrayName()) : nullptr);
+  if (!names || names->GetNumberOfValues() != 1 || names->GetValue(0).empty())
+  {
+    return nullptr;
+  }
+  return names->GetValue(0).c_str();
+}
 
 //------------------------------------------------------------------------------
 vtkGatunReader::vtkGatunReader()
@@ -227,19 +275,23 @@ int vtkGatunReader::RequestInformation(
 }
 
 //------------------------------------------------------------------------------
-bool vtkGatunReader::Decode(vtkUnstructuredGrid* output)
+bool vtkGatunReader::Decode(vtkUnstructuredGrid* output, bool streamingOnly)
 {
   gatun::DecoderOptions options;
-  const bool partial =
-    !AllEnabled(this->PointDataArraySelection) || !AllEnabled(this->CellDataArraySelection);
+  const bool partial = streamingOnly || !AllEnabled(this->PointDataArraySelection) ||
+    !AllEnabled(this->CellDataArraySelection);
   // The core selects arrays by name, which cannot reach unnamed arrays: a file that has some is
   // decoded whole and the disabled arrays dropped afterwards.
-  const bool dropAfterwards = partial && this->FileHasUnnamedArrays;
+  // The stand-in needs only the named point arrays it carries (unnamed ones cannot be streamed).
+  const bool dropAfterwards = partial && this->FileHasUnnamedArrays && !streamingOnly;
   options.allArrays = !partial || dropAfterwards;
   if (!options.allArrays)
   {
     options.pointArrays = EnabledNames(this->PointDataArraySelection);
-    options.cellArrays = EnabledNames(this->CellDataArraySelection);
+    if (!streamingOnly)
+    {
+      options.cellArrays = EnabledNames(this->CellDataArraySelection);
+    }
   }
   options.progress = [this](double fraction) {
     this->UpdateProgress(fraction);
@@ -260,16 +312,42 @@ bool vtkGatunReader::Decode(vtkUnstructuredGrid* output)
     DropDisabled(mesh.pointData, this->PointDataArraySelection);
     DropDisabled(mesh.cellData, this->CellDataArraySelection);
   }
+  if (streamingOnly)
+  {
+    // The stand-in: no cells (the renderer streams them from the file).
+    std::vector<uint32_t>().swap(mesh.tets);
+    mesh.cellData = gatun::AttributeSet();
+  }
   std::string problem;
   if (!vtkGatunMeshAdapter::FromMesh(mesh, output, problem))
   {
     output->Initialize();
     return this->Fail(vtkErrorCode::FileFormatError, problem);
   }
+  if (streamingOnly)
+  {
+    this->AddStreamMarker(output, stats.tets);
+  }
   this->LastNumberOfPoints = stats.points;
   this->LastNumberOfTetrahedra = stats.tets;
   this->LastPeakWorkingSetBytes = stats.peakWorkingSetBytes;
   return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkGatunReader::AddStreamMarker(vtkUnstructuredGrid* output, uint64_t tets) const
+{
+  // An absolute path: the consumer may run with another working directory (pvserver).
+  std::error_code ec;
+  std::filesystem::path path = std::filesystem::absolute(this->FileName, ec);
+  vtkNew<vtkStringArray> file;
+  file->SetName(vtkGatunReader::GetStreamFileArrayName());
+  file->InsertNextValue(ec ? std::string(this->FileName) : path.string());
+  vtkNew<vtkTypeInt64Array> count;
+  count->SetName(vtkGatunReader::GetStreamTetrahedraArrayName());
+  count->InsertNextValue(static_cast<vtkTypeInt64>(tets));
+  output->GetFieldData()->AddArray(file);
+  output->GetFieldData()->AddArray(count);
 }
 
 //------------------------------------------------------------------------------
@@ -279,6 +357,10 @@ int vtkGatunReader::RequestData(
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outInfo);
   output->Initialize();
+  this->LastOutputWasStreamingOnly = 0;
+  const bool streamingOnly = this->StreamingOnly ||
+    (outInfo->Has(vtkGatunReader::STREAMING_ONLY()) &&
+      outInfo->Get(vtkGatunReader::STREAMING_ONLY()) != 0);
   const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
     ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
     : 0;
@@ -294,7 +376,12 @@ int vtkGatunReader::RequestData(
   {
     return 0;
   }
-  return this->Decode(output) ? 1 : 0;
+  if (!this->Decode(output, streamingOnly))
+  {
+    return 0;
+  }
+  this->LastOutputWasStreamingOnly = streamingOnly;
+  return 1;
 }
 
 //------------------------------------------------------------------------------
@@ -347,6 +434,8 @@ void vtkGatunReader::PrintSelf(ostream& os, vtkIndent indent)
   this->PointDataArraySelection->PrintSelf(os, indent.GetNextIndent());
   os << indent << "CellDataArraySelection:\n";
   this->CellDataArraySelection->PrintSelf(os, indent.GetNextIndent());
+  os << indent << "StreamingOnly: " << this->StreamingOnly << "\n";
+  os << indent << "LastOutputWasStreamingOnly: " << this->LastOutputWasStreamingOnly << "\n";
   os << indent << "LastNumberOfPoints: " << this->LastNumberOfPoints << "\n";
   os << indent << "LastNumberOfTetrahedra: " << this->LastNumberOfTetrahedra << "\n";
   os << indent << "LastPeakWorkingSetBytes: " << this->LastPeakWorkingSetBytes << "\n";

@@ -15,6 +15,19 @@
  * The reader handles piece requests the simple way: piece 0 gets the whole mesh, every other
  * piece an empty grid (the codec decodes a mesh as a whole).
  *
+ * Streaming-only output: for a consumer that renders straight from the file
+ * (vtkGatunStreamingRayCaster), a full vtkUnstructuredGrid would be a second, uncompressed copy
+ * of the mesh that nobody reads. With StreamingOnly on, or when the request asks for it with
+ * STREAMING_ONLY() (set by downstream in REQUEST_UPDATE_EXTENT, as ParaView's "Gatun Volume"
+ * representation does), piece 0 gets a light stand-in instead: the points and the selected
+ * point arrays (so bounds, outlines, camera resets and colour-map ranges still work), no cells
+ * and no cell arrays, the file's field data, and two field arrays that survive shallow copies
+ * and ParaView's data delivery: GetStreamFileArrayName() (a vtkStringArray with the file's
+ * absolute path) and GetStreamTetrahedraArrayName() (the number of tetrahedra in the file).
+ * vtkGatunStreamingRayCaster recognizes such an input and streams that file. The request is a
+ * vtkInformationIntegerRequestKey: the reader executes again whenever the requested mode
+ * differs from the one its output was made in.
+ *
  * Errors name the file and the problem, with error codes FileNotFoundError (missing file),
  * CannotOpenFileError (unreadable), FileFormatError (not a .gtn file, or corrupt) and
  * PrematureEndOfFileError (truncated).
@@ -34,6 +47,7 @@
 
 class vtkCallbackCommand;
 class vtkDataArraySelection;
+class vtkInformationIntegerKey;
 namespace gatun
 {
 struct FileInfo;
@@ -85,6 +99,42 @@ public:
 
   ///@{
   /**
+   * Produce the streaming-only stand-in (see the class description) instead of the mesh,
+   * whatever the request says. Default off.
+   */
+  vtkSetMacro(StreamingOnly, vtkTypeBool);
+  vtkGetMacro(StreamingOnly, vtkTypeBool);
+  vtkBooleanMacro(StreamingOnly, vtkTypeBool);
+  ///@}
+
+  /**
+   * Request key (integer, 0 or 1): downstream sets it to 1 in REQUEST_UPDATE_EXTENT to ask for
+   * the streaming-only stand-in, 0 for the mesh. Copied upstream through filters like
+   * UPDATE_PIECE_NUMBER.
+   */
+  static vtkInformationIntegerKey* STREAMING_ONLY();
+
+  /**
+   * Whether the last RequestData produced the streaming-only stand-in.
+   */
+  vtkGetMacro(LastOutputWasStreamingOnly, vtkTypeBool);
+
+  ///@{
+  /**
+   * Names of the field arrays that mark a streaming-only stand-in: the file to stream (a
+   * vtkStringArray, one value) and the file's number of tetrahedra (a vtkTypeInt64Array).
+   */
+  static const char* GetStreamFileArrayName() { return "GatunStreamFile"; }
+  static const char* GetStreamTetrahedraArrayName() { return "GatunStreamTetrahedra"; }
+  ///@}
+
+  /**
+   * The file a streaming-only stand-in names, or nullptr when `data` is none.
+   */
+  static const char* GetStreamFileName(vtkDataObject* data);
+
+  ///@{
+  /**
    * Figures of the last successful decode: points and tetrahedra decoded, and the decoder's
    * peak working set in bytes (its own state, excluding the output grid).
    */
@@ -108,6 +158,8 @@ protected:
   vtkTypeUInt64 LastNumberOfPoints = 0;
   vtkTypeUInt64 LastNumberOfTetrahedra = 0;
   vtkTypeUInt64 LastPeakWorkingSetBytes = 0;
+  vtkTypeBool StreamingOnly = 0;
+  vtkTypeBool LastOutputWasStreamingOnly = 0;
 
 private:
   vtkGatunReader(const vtkGatunReader&) = delete;
@@ -116,7 +168,8 @@ private:
   bool ReadBytes();
   bool Fail(unsigned long code, const std::string& problem);
   void UpdateSelections(const gatun::FileInfo& info);
-  bool Decode(vtkUnstructuredGrid* output);
+  bool Decode(vtkUnstructuredGrid* output, bool streamingOnly);
+  void AddStreamMarker(vtkUnstructuredGrid* output, uint64_t tets) const;
   static void SelectionModified(vtkObject*, unsigned long, void* clientData, void*);
 
   vtkCallbackCommand* SelectionObserver = nullptr;

@@ -388,7 +388,8 @@ void vtkGatunStreamingRayCaster::ReleaseGraphicsResources(vtkWindow* window)
 }
 
 //------------------------------------------------------------------------------
-// The file to stream from: FileName, else the FileName of a vtkGatunReader feeding the input.
+// The file to stream from without looking at the input data: FileName, else the FileName of a
+// vtkGatunReader feeding the input (neither needs the pipeline to run).
 static std::string StreamFileName(vtkGatunStreamingRayCaster* self, const char* fileName)
 {
   if (fileName && *fileName)
@@ -406,6 +407,16 @@ static std::string StreamFileName(vtkGatunStreamingRayCaster* self, const char* 
     }
   }
   return std::string();
+}
+
+// The file named by a streaming-only stand-in (vtkGatunReader::StreamingOnly) as input, after
+// the pipeline has run: that input reached us through other filters or ParaView's delivery.
+static std::string StandInFileName(vtkGatunStreamingRayCaster* self)
+{
+  const char* name = self->GetNumberOfInputConnections(0) > 0
+    ? vtkGatunReader::GetStreamFileName(self->GetInputDataObject(0, 0))
+    : nullptr;
+  return name ? std::string(name) : std::string();
 }
 
 void vtkGatunStreamingRayCaster::Update()
@@ -436,6 +447,7 @@ vtkDataObject* vtkGatunStreamingRayCaster::GetDataObjectInput()
 
 double* vtkGatunStreamingRayCaster::GetBounds()
 {
+  // A stand-in's points have the mesh's bounds: the input's bounds serve.
   const std::string path = StreamFileName(this, this->FileName);
   if (path.empty())
   {
@@ -506,6 +518,7 @@ struct vtkGatunStreamingRayCasterFrame
   gatun::StreamOptions Stream;
   gatun::ScalarSelection Scalar;
   bool Empty = false;
+  std::string Path; // the file streamed, "" for an encoded input
 };
 
 bool vtkGatunStreamingRayCaster::PrepareFromFile(const std::string& path,
@@ -602,20 +615,34 @@ bool vtkGatunStreamingRayCaster::PrepareFromFile(const std::string& path,
   frame.Data = in.FileBytes.data();
   frame.Size = in.FileBytes.size();
   frame.Empty = info.tets == 0;
+  frame.Path = path;
   this->CompressedBytes = in.FileBytes.size();
   this->LastRenderFromFile = 1;
   return true;
 }
 
-bool vtkGatunStreamingRayCaster::PrepareFromInput(vtkGatunStreamingRayCasterFrame& frame)
+// FileName or a vtkGatunReader producer: stream its file without running the pipeline. Else run
+// it; a streaming-only stand-in then names the file to stream, any other input is rendered.
+bool vtkGatunStreamingRayCaster::PrepareFrame(vtkGatunStreamingRayCasterFrame& frame)
 {
-  vtkInternals& in = *this->Internals;
+  std::string path = StreamFileName(this, this->FileName);
+  if (!path.empty())
+  {
+    return this->PrepareFromFile(path, frame);
+  }
   if (!this->GetInputAlgorithm())
   {
     vtkErrorMacro("No input and no FileName: nothing to render.");
     return false;
   }
   this->GetInputAlgorithm()->UpdateWholeExtent();
+  path = StandInFileName(this);
+  return path.empty() ? this->PrepareFromInput(frame) : this->PrepareFromFile(path, frame);
+}
+
+bool vtkGatunStreamingRayCaster::PrepareFromInput(vtkGatunStreamingRayCasterFrame& frame)
+{
+  vtkInternals& in = *this->Internals;
   vtkUnstructuredGridBase* base = this->GetInput();
   vtkUnstructuredGrid* grid = vtkUnstructuredGrid::SafeDownCast(base);
   if (!grid)
@@ -623,6 +650,15 @@ bool vtkGatunStreamingRayCaster::PrepareFromInput(vtkGatunStreamingRayCasterFram
     vtkErrorMacro("The input must be a vtkUnstructuredGrid of tetrahedra (got "
       << (base ? base->GetClassName() : "nothing") << ").");
     return false;
+  }
+  if (grid->GetNumberOfCells() == 0)
+  {
+    // Nothing to draw, and no scalars are needed for that: e.g. the empty pieces a parallel
+    // ParaView server's other processes get from vtkGatunReader.
+    frame.Empty = true;
+    this->CompressedBytes = 0;
+    this->LastRenderFromFile = 0;
+    return true;
   }
   const long long bad = vtkGatunMeshAdapter::FirstNonTetrahedron(grid);
   if (bad >= 0)
@@ -728,8 +764,7 @@ void vtkGatunStreamingRayCaster::RenderInternal(
 
   // Where the tetrahedra come from.
   vtkGatunStreamingRayCasterFrame frame;
-  const std::string path = StreamFileName(this, this->FileName);
-  if (!(path.empty() ? this->PrepareFromInput(frame) : this->PrepareFromFile(path, frame)))
+  if (!this->PrepareFrame(frame))
   {
     return;
   }
@@ -908,7 +943,7 @@ void vtkGatunStreamingRayCaster::RenderInternal(
   if (!status)
   {
     this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
-    vtkErrorMacro("Rendering " << (path.empty() ? std::string("the input") : "'" + path + "'")
+    vtkErrorMacro("Rendering " << (frame.Path.empty() ? std::string("the input") : "'" + frame.Path + "'")
                                << " failed: " << status.message());
     return;
   }
@@ -985,7 +1020,7 @@ int vtkGatunStreamingRayCaster::ComputeScalarRange(double range[2])
 {
   range[0] = 0.0;
   range[1] = 1.0;
-  const std::string path = StreamFileName(this, this->FileName);
+  std::string path = StreamFileName(this, this->FileName);
   if (path.empty())
   {
     if (!this->GetInputAlgorithm())
@@ -994,6 +1029,10 @@ int vtkGatunStreamingRayCaster::ComputeScalarRange(double range[2])
       return 0;
     }
     this->GetInputAlgorithm()->UpdateWholeExtent();
+    path = StandInFileName(this);
+  }
+  if (path.empty())
+  {
     int cellFlag = 0;
     vtkDataArray* scalars = this->GetInput()
       ? vtkAbstractMapper::GetScalars(this->GetInput(), this->ScalarMode, this->ArrayAccessMode,

@@ -13,7 +13,11 @@
  *   modification time changes.
  * - An input connection whose producer is a vtkGatunReader: its FileName is used the same way,
  *   and the reader is only asked for its information, never to decode the mesh.
- * - Any vtkUnstructuredGrid of tetrahedra as input: the mesh is encoded in memory with only the
+ * - An input that is a vtkGatunReader's streaming-only stand-in (vtkGatunReader::StreamingOnly
+ *   or its STREAMING_ONLY() request: points, no cells, field data naming the file), however it
+ *   got here (other filters, ParaView's data delivery): the file it names is streamed exactly
+ *   as with SetFileName. The pipeline is updated first, so that the stand-in is current.
+ * - Any other vtkUnstructuredGrid of tetrahedra as input (one without cells draws nothing): the mesh is encoded in memory with only the
  *   chosen scalar array (original order not kept, generic compressors not tried) and the bytes
  *   are kept until the input, the scalar choice or the selected array changes (the input's
  *   MTime), so later frames re-stream the compressed bytes instead of re-encoding.
@@ -246,6 +250,7 @@ private:
   void operator=(const vtkGatunStreamingRayCaster&) = delete;
 
   void RenderInternal(vtkRenderer* ren, vtkVolume* vol, vtkOpenGLRenderWindow* window);
+  bool PrepareFrame(vtkGatunStreamingRayCasterFrame& frame);
   bool PrepareFromFile(const std::string& path, vtkGatunStreamingRayCasterFrame& frame);
   bool PrepareFromInput(vtkGatunStreamingRayCasterFrame& frame);
   void DrawImage(vtkOpenGLRenderWindow* window, const float* rgba, int width, int height,
