@@ -447,8 +447,13 @@ vtkDataObject* vtkGatunStreamingRayCaster::GetDataObjectInput()
 
 double* vtkGatunStreamingRayCaster::GetBounds()
 {
-  // A stand-in's points have the mesh's bounds: the input's bounds serve.
-  const std::string path = StreamFileName(this, this->FileName);
+  // From the file's header also for a stand-in input: a filter on the way (e.g. ParaView's
+  // tetrahedra-only preprocessor) may have dropped its points.
+  std::string path = StreamFileName(this, this->FileName);
+  if (path.empty())
+  {
+    path = StandInFileName(this);
+  }
   if (path.empty())
   {
     return this->Superclass::GetBounds();

@@ -68,6 +68,16 @@
         <Property name="PointArrayStatus" />
       </PropertyGroup>
 
+      <IntVectorProperty name="LastOutputWasStreamingOnly"
+                         command="GetLastOutputWasStreamingOnly"
+                         information_only="1">
+        <SimpleIntInformationHelper />
+        <Documentation>
+          1 when the reader's current output is its streaming-only stand-in (points, no cells),
+          made for the Gatun Volume representation's ray caster, which streams the file.
+        </Documentation>
+      </IntVectorProperty>
+
       <Hints>
         <ReaderFactory extensions="gtn"
                        file_description="Gatun compressed tetrahedral mesh" />

@@ -70,6 +70,43 @@
         <BooleanDomain name="bool" />
         <Documentation>Stop the rays at opaque geometry already drawn.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="GatunStreamFromFile"
+                         label="Gatun Stream From File"
+                         command="SetGatunStreamFromFile"
+                         number_of_elements="1"
+                         default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          When the input is a Gatun reader, ask it for a light stand-in (points, no cells, the
+          file's name) instead of the mesh, and let the ray caster stream the .gtn file itself:
+          no uncompressed copy of the mesh is kept. Off: the ray caster encodes the delivered
+          grid in memory. No effect on other inputs.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="GatunStreamingRequested"
+                         command="GetGatunRequestedStreamingOnly"
+                         information_only="1">
+        <SimpleIntInformationHelper />
+        <Documentation>1 when the last update asked the Gatun reader for its streaming-only stand-in.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="GatunRenderedFromFile"
+                         command="GetGatunLastRenderFromFile"
+                         information_only="1">
+        <SimpleIntInformationHelper />
+        <Documentation>1 when the ray caster's last render streamed a .gtn file (0: an encoded grid).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="GatunNumberOfEncodes"
+                         command="GetGatunNumberOfEncodes"
+                         information_only="1">
+        <SimpleIntInformationHelper />
+        <Documentation>How many times the ray caster encoded an input grid.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="GatunRenderSucceeded"
+                         command="GetGatunLastRenderSucceeded"
+                         information_only="1">
+        <SimpleIntInformationHelper />
+        <Documentation>1 when the ray caster's last render drew an image.</Documentation>
+      </IntVectorProperty>
       <!-- End of GatunVolumeRepresentation -->
     </RepresentationProxy>
 
@@ -93,6 +130,11 @@
             <Property name="GatunSampleDistance" />
             <Property name="GatunNumberOfThreads" panel_visibility="advanced" />
             <Property name="GatunUseDepthBuffer" panel_visibility="advanced" />
+            <Property name="GatunStreamFromFile" panel_visibility="advanced" />
+            <Property name="GatunStreamingRequested" panel_visibility="never" />
+            <Property name="GatunRenderedFromFile" panel_visibility="never" />
+            <Property name="GatunNumberOfEncodes" panel_visibility="never" />
+            <Property name="GatunRenderSucceeded" panel_visibility="never" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator"
                                        mode="visibility"

@@ -10,8 +10,22 @@
  * the ray caster's own settings. The plugin's XML offers it as the "Gatun Volume" representation
  * of unstructured grids.
  *
- * The representation hands the mapper ParaView's delivered copy of the grid, so the mapper encodes
- * that grid in memory (once per change) and streams it; it does not read the .gtn file itself.
+ * Streaming from the file (GatunStreamFromFile, on by default): when the input comes straight
+ * from a vtkGatunReader (through ParaView's vtkPVPostFilter only), the representation asks the
+ * reader for its streaming-only stand-in (vtkGatunReader::STREAMING_ONLY(): points and point
+ * arrays, no cells, field data naming the file) instead of the mesh. The stand-in is what
+ * ParaView delivers to the rendering processes, and vtkGatunStreamingRayCaster streams the file
+ * it names, so no vtkUnstructuredGrid of the mesh is kept anywhere. The request is a setting of
+ * the reader's output port, which all its consumers share: while the representation is visible
+ * and streaming, the other consumers of that reader (ParaView's selection extraction, filters,
+ * other views) get the stand-in too; when it is hidden, removed or stops streaming, it sets
+ * the request back and they get the mesh again. (A per-request setting does not work: every
+ * view update also updates ParaView's selection extraction from the same port, which would
+ * make the reader decode the mesh again each time.)
+ * The stand-in is not redistributed for ordered compositing (only piece 0 has it).
+ *
+ * Any other input (a filter's output, GatunStreamFromFile off) is handed to the mapper as
+ * ParaView delivers it: the mapper encodes that grid in memory (once per change) and streams it.
  */
 
 #ifndef vtkGatunVolumeRepresentation_h
@@ -45,6 +59,46 @@ public:
   void SetGatunUseDepthBuffer(int use);
   ///@}
 
+  ///@{
+  /**
+   * Ask a vtkGatunReader input for its streaming-only stand-in, so the mapper streams the file
+   * (default on). No effect on other inputs.
+   */
+  void SetGatunStreamFromFile(int stream);
+  vtkGetMacro(GatunStreamFromFile, int);
+  ///@}
+
+  ///@{
+  /**
+   * For information properties (client/server tests read them through the server manager):
+   * whether the last update asked the input for the streaming-only stand-in, and the mapper's
+   * LastRenderFromFile, NumberOfEncodes and LastRenderSucceeded.
+   */
+  int GetGatunRequestedStreamingOnly() { return this->RequestedStreamingOnly ? 1 : 0; }
+  int GetGatunLastRenderFromFile();
+  int GetGatunNumberOfEncodes();
+  int GetGatunLastRenderSucceeded();
+  ///@}
+
+  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
+
+  /**
+   * True when GatunStreamFromFile is on and the input comes straight from a vtkGatunReader
+   * (used by the representation's executive, which asks for the stand-in).
+   */
+  bool WantsStreamingOnly();
+
+  /**
+   * Put this representation's wish on its input port: STREAMING_ONLY() = 1 while it is visible
+   * and WantsStreamingOnly(), back to 0 (if it had set 1) otherwise. Called by the
+   * representation's executive before every request it sends upstream, and when hidden.
+   */
+  void UpdateStreamingRequest();
+
+  void SetVisibility(bool visible) override;
+  bool RemoveFromView(vtkView* view) override;
+
   /**
    * The ray caster (for tests and for reading its counters).
    */
@@ -54,11 +108,22 @@ protected:
   vtkGatunVolumeRepresentation();
   ~vtkGatunVolumeRepresentation() override;
 
+  vtkExecutive* CreateDefaultExecutive() override;
+  int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+
 private:
   vtkGatunVolumeRepresentation(const vtkGatunVolumeRepresentation&) = delete;
   void operator=(const vtkGatunVolumeRepresentation&) = delete;
 
+  bool InputIsGatunReader();
+  vtkInformation* InputPortInformation();
+
   vtkGatunStreamingRayCaster* GatunMapper;
+  int GatunStreamFromFile = 1;
+  bool RequestedStreamingOnly = false;
+  bool DeliveredStandIn = false;
+  bool StreamingRequestIsOurs = false;
 };
 
 #endif
