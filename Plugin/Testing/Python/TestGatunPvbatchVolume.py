@@ -11,6 +11,13 @@ and, in the same run, with VTK's vtkUnstructuredGridVolumeRayCastMapper ("Bunyk 
 max, mean and RMS per channel reported, bounded as drawn and after displacing the Gatun image the
 way VTK's ray cast image reaches the screen (see the bounds below and
 gatun_sample.as_vtk_ray_cast_displays).
+
+Streaming from the file: with the reader as source and GatunStreamFromFile on (the default), the
+ray caster streams the .gtn (nothing encoded) and the reader holds only its stand-in (no cells,
+under a quarter of the full grid's memory); with GatunStreamFromFile off the reader holds the
+mesh again, the delivered grid is encoded and the image is the same (within 1/255); a source
+that is not the reader (the Tetrahedralize filter) is encoded and renders the same image; once
+the Gatun Volume is hidden, a Surface of the reader in another view gets the whole mesh.
 """
 import os
 import sys
@@ -39,7 +46,7 @@ os.makedirs(scratch, exist_ok=True)
 simple.LoadPlugin(plugin, remote=False, ns=globals())
 
 path = os.path.join(scratch, "wavelet.gtn")
-gatun_sample.make_sample(path)
+tetrahedra = gatun_sample.make_sample(path)
 reader = simple.OpenDataFile(path)
 assert reader is not None and reader.GetXMLName() == "GatunReader"
 
@@ -69,7 +76,20 @@ assert display.Representation == "Gatun Volume"
 for name in ("GatunIntegrator", "GatunSampleDistance", "GatunNumberOfThreads", "GatunUseDepthBuffer"):
     assert name in display.ListProperties(), name + " is not a display property"
 assert display.GatunIntegrator == "Exact", display.GatunIntegrator
+assert display.GatunStreamFromFile == 1, "GatunStreamFromFile must be on by default"
 gatun = gatun_sample.screenshot_rgb(view, os.path.join(scratch, "gatun-volume.png"))
+
+# With the reader as source the ray caster streams the file: the reader holds its stand-in.
+info = gatun_sample.info
+assert info(display, "GatunRenderSucceeded") == 1, "the Gatun render failed"
+assert info(display, "GatunStreamingRequested") == 1, "the representation did not ask for streaming"
+assert info(display, "GatunRenderedFromFile") == 1, "the ray caster did not stream the .gtn file"
+assert info(display, "GatunNumberOfEncodes") == 0, "the ray caster encoded a grid"
+assert info(reader, "LastOutputWasStreamingOnly") == 1, "the reader made the whole mesh"
+stand_in = reader.GetClientSideObject().GetOutputDataObject(0)
+assert stand_in.GetNumberOfCells() == 0, "%d cells in the stand-in" % stand_in.GetNumberOfCells()
+assert stand_in.GetNumberOfPoints() == gatun_sample.EXPECTED_POINTS, stand_in.GetNumberOfPoints()
+stand_in_kib = stand_in.GetActualMemorySize()
 
 # The representation that drew it, and its mapper (built-in session: client-side objects).
 active = display.GetClientSideObject().GetActiveRepresentation()
@@ -117,4 +137,49 @@ for c, ch in enumerate("rgb"):
     assert stats["mean"][c] < BUNYK_MEAN, "%s: mean difference %.3f to displaced Bunyk" % (ch, stats["mean"][c])
     assert stats["rms"][c] < BUNYK_RMS, "%s: RMS difference %.3f to displaced Bunyk" % (ch, stats["rms"][c])
 assert far <= BUNYK_FAR_FRACTION * n, "%d pixels differ by more than 16 from displaced Bunyk" % far
+
+# Streaming off: the reader makes the mesh again, the ray caster encodes ParaView's delivered
+# copy; the image must not change (same mesh, same engine).
+display.SetRepresentationType("Gatun Volume")
+display.GatunStreamFromFile = 0
+encoded = gatun_sample.screenshot_rgb(view, os.path.join(scratch, "gatun-volume-encoded.png"))
+assert info(display, "GatunRenderedFromFile") == 0 and info(display, "GatunNumberOfEncodes") == 1
+assert info(reader, "LastOutputWasStreamingOnly") == 0, "the reader still gives the stand-in"
+full = reader.GetClientSideObject().GetOutputDataObject(0)
+assert full.GetNumberOfCells() == gatun_sample.EXPECTED_CELLS, full.GetNumberOfCells()
+full_kib = full.GetActualMemorySize()
+stats = gatun_sample.compare(gatun, encoded)
+print("reader output memory: streaming stand-in %d KiB, full grid %d KiB (%.1f%%)"
+      % (stand_in_kib, full_kib, 100.0 * stand_in_kib / full_kib))
+print("Gatun Volume streamed from the file vs encoded from the delivered grid: "
+      + gatun_sample.describe(stats))
+# Points (3 floats) and RTData (1 float) against that plus 40000 tetrahedra of 4 ids, an
+# offset and a type (about 41 bytes each, 4.3 per point): about a tenth.
+assert stand_in_kib < 0.25 * full_kib, "the stand-in is not small"
+assert max(stats["max"]) <= 1, "streaming from the file changed the image"
+
+# A source that is not the Gatun reader (the tetrahedralized Wavelet the file was written from)
+# renders as before: the delivered grid is encoded.
+display.GatunStreamFromFile = 1
+simple.Render(view)
+assert info(reader, "LastOutputWasStreamingOnly") == 1, "streaming on again: no stand-in"
+simple.Hide(reader, view)
+other = simple.Show(tetrahedra, view)
+other.SetRepresentationType("Gatun Volume")
+simple.ColorBy(other, ("POINTS", "RTData"))
+from_filter = gatun_sample.screenshot_rgb(view, os.path.join(scratch, "gatun-volume-filter.png"))
+assert info(other, "GatunRenderSucceeded") == 1 and info(other, "GatunStreamingRequested") == 0
+assert info(other, "GatunRenderedFromFile") == 0 and info(other, "GatunNumberOfEncodes") == 1
+stats = gatun_sample.compare(gatun, from_filter)
+print("Gatun Volume of the Tetrahedralize filter vs of the reader: " + gatun_sample.describe(stats))
+assert max(stats["max"]) <= 1, "a non-Gatun source renders differently"
+# Hidden, the Gatun Volume gives the reader's port back to the mesh: a surface of the reader
+# in another view gets the whole grid.
+view2 = simple.CreateView("RenderView")
+surface = simple.Show(reader, view2)
+surface.SetRepresentationType("Surface")
+simple.Render(view2)
+assert info(reader, "LastOutputWasStreamingOnly") == 0, "hidden, the reader still gives the stand-in"
+cells = reader.GetClientSideObject().GetOutputDataObject(0).GetNumberOfCells()
+assert cells == gatun_sample.EXPECTED_CELLS, "the surface's input has %d cells" % cells
 print("all checks passed")

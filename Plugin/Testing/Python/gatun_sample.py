@@ -103,6 +103,12 @@ def describe(stats):
                      for c, ch in enumerate("rgb"))
 
 
+def info(proxy, name):
+    """An information-only property of `proxy`, fetched again from the server."""
+    proxy.UpdatePropertyInformation()
+    return proxy.GetProperty(name).GetData()
+
+
 def lit_pixels(pixels, threshold=8):
     """Pixels brighter than `threshold` in some channel (the tests render on black)."""
     return sum(1 for rgb in pixels if max(rgb) > threshold)
