@@ -7,7 +7,8 @@
 #   3. configure (-DGATUN_PARAVIEW_PLUGIN=ON) and build the plugin and its test program with -j2
 #   4. ctest -L plugin: the server-manager proxy test, the pvbatch volume-rendering test and the
 #      paraview GUI smoke test (under xvfb-run); when the vtkGatun module has
-#      vtkGatunStreamingRayCaster, also the "Gatun Volume" representation in pvbatch and the GUI
+#      vtkGatunStreamingRayCaster, also the "Gatun Volume" representation in pvbatch and the GUI,
+#      the pvbatch example, and pvserver (1 process and mpiexec -n 2) with a Python client
 #
 #   bash Plugin/ci.sh [build directory, default build-plugin (relative to the repository)]
 #
@@ -21,7 +22,8 @@ t_start=$(date +%s)
 step() { echo; echo "==== Plugin/ci.sh: $* ($(( $(date +%s) - t_start )) s)"; }
 
 # ---- 1. packages -------------------------------------------------------------------------------
-packages=(cmake make g++ pkg-config libzstd-dev liblzma-dev libglm-dev paraview-dev xvfb xauth)
+# openmpi-bin: mpiexec for the two-rank client/server test (ParaView is built with Open MPI).
+packages=(cmake make g++ pkg-config libzstd-dev liblzma-dev libglm-dev paraview-dev xvfb xauth openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -53,7 +53,7 @@ if(_gatun_missing)
   set(_gatun_display_tests GatunPlugin.Pvbatch GatunPlugin.GUI)
   if(GATUN_PLUGIN_VOLUME_MAPPER)
     list(APPEND _gatun_display_tests GatunPlugin.PvbatchGatunVolume GatunPlugin.GUIGatunVolume
-      GatunPlugin.ExamplePvbatch)
+      GatunPlugin.ExamplePvbatch GatunPlugin.ClientServer1 GatunPlugin.ClientServer2)
   endif()
   foreach(_test IN LISTS _gatun_display_tests)
     add_test(NAME ${_test} COMMAND sh -c "echo 'cannot run: missing${_gatun_missing}' >&2; exit 1")
@@ -87,8 +87,28 @@ else()
         "${GATUN_PVBATCH}" "${_gatun_plugin_file}"
         "${PROJECT_SOURCE_DIR}/Examples/ParaView/render_gtn_pvbatch.py"
         "${_gatun_scratch}/example-pvbatch")
+    # (6) Client/server: pvserver with the plugin, one process and two MPI ranks, a Python client
+    # (the system Python with ParaView's modules; Debian's unpacked pvpython crashes).
+    find_program(GATUN_PVSERVER NAMES pvserver HINTS "${ParaView_PREFIX_PATH}/bin"
+      DOC "ParaView's pvserver, for the plugin's client/server tests")
+    find_program(GATUN_MPIEXEC NAMES mpiexec mpirun
+      DOC "mpiexec (package openmpi-bin), for the two-rank client/server test")
+    foreach(_ranks 1 2)
+      set(_test GatunPlugin.ClientServer${_ranks})
+      if(NOT GATUN_PVSERVER OR (_ranks GREATER 1 AND NOT GATUN_MPIEXEC))
+        add_test(NAME ${_test} COMMAND sh -c
+          "echo 'cannot run: pvserver or mpiexec (openmpi-bin) not found' >&2; exit 1")
+      else()
+        # The script starts its own Xvfb (see there why not xvfb-run -a).
+        add_test(NAME ${_test}
+          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/ClientServer/TestGatunClientServer.sh"
+            "${GATUN_PVBATCH}" "${GATUN_PVSERVER}" "${GATUN_MPIEXEC}" "${_gatun_plugin_file}"
+            ${_ranks} "${_gatun_scratch}/client-server-${_ranks}")
+      endif()
+      list(APPEND _gatun_client_server_tests ${_test})
+    endforeach()
     set_tests_properties(GatunPlugin.PvbatchGatunVolume GatunPlugin.GUIGatunVolume
-      GatunPlugin.ExamplePvbatch PROPERTIES
+      GatunPlugin.ExamplePvbatch ${_gatun_client_server_tests} PROPERTIES
       ENVIRONMENT "PYTHONPATH=${GATUN_PARAVIEW_PYTHONPATH}"
       TIMEOUT 300
       LABELS plugin)

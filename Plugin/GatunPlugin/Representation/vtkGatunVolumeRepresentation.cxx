@@ -244,11 +244,15 @@ int vtkGatunVolumeRepresentation::ProcessViewRequest(
   {
     return 0;
   }
-  if (request_type == vtkPVView::REQUEST_UPDATE() && this->DeliveredStandIn)
+  if (request_type == vtkPVView::REQUEST_UPDATE() && this->RequestedStreamingOnly)
   {
     // A stand-in has no cells to redistribute, and only piece 0 has it: the mapper there
-    // renders the whole file. Leave the data where it is.
-    vtkPVRenderView::SetOrderedCompositingConfiguration(inInfo, this, 0);
+    // renders the whole file. Leave the data where it is and order the ranks' images by their
+    // bounds (the file's on process 0, none on the others), as for data too heavy to move.
+    // (With no data to build a k-d tree from, ParaView 5.11's GenerateCuts asserts.) Decided
+    // from the request, which is the same on every process, not from the local piece.
+    vtkPVRenderView::SetOrderedCompositingConfiguration(
+      inInfo, this, vtkPVRenderView::USE_BOUNDS_FOR_REDISTRIBUTION);
   }
   return 1;
 }

@@ -22,7 +22,8 @@
  * the request back and they get the mesh again. (A per-request setting does not work: every
  * view update also updates ParaView's selection extraction from the same port, which would
  * make the reader decode the mesh again each time.)
- * The stand-in is not redistributed for ordered compositing (only piece 0 has it).
+ * The stand-in is not redistributed for ordered compositing (only piece 0 has it): the ranks'
+ * images are ordered by their bounds.
  *
  * Any other input (a filter's output, GatunStreamFromFile off) is handed to the mapper as
  * ParaView delivers it: the mapper encodes that grid in memory (once per change) and streams it.

@@ -7,8 +7,10 @@ source proxy it wrote. The plugin must be loaded first.
 screenshot_rgb(view, path) saves a 400x300 screenshot of `view` and returns its pixels as a list
 of (r, g, b) tuples.
 
-As a script (pvbatch gatun_sample.py <GatunPlugin.so> <out.gtn>) it loads the plugin and writes
-the file, for tests that need a .gtn before ParaView starts.
+As a script (pvbatch gatun_sample.py <GatunPlugin.so> <out.gtn> [gatun.png projected.png]) it
+loads the plugin and writes the file, for tests that need a .gtn before ParaView starts; with
+the PNG names it also saves gatun_volume_screenshot() of the file read back as "Gatun Volume"
+and as "Volume" (the built-in session's images for the client/server test).
 """
 import os
 import sys
@@ -103,6 +105,29 @@ def describe(stats):
                      for c, ch in enumerate("rgb"))
 
 
+def gatun_volume_screenshot(source, path, representation="Gatun Volume"):
+    """Show `source` as `representation` ("Gatun Volume", or "Volume": Projected tetra) coloured
+    by RTData in a new 400x300 view on black, from an oblique camera, and return the
+    screenshot's pixels (the scene of the client/server test, rendered the same way in every
+    session). Returns (pixels, view, display)."""
+    view = simple.CreateView("RenderView")
+    view.ViewSize = [400, 300]
+    view.OrientationAxesVisibility = 0
+    if hasattr(view, "UseColorPaletteForBackground"):
+        view.UseColorPaletteForBackground = 0
+    view.Background = [0.0, 0.0, 0.0]
+    display = simple.Show(source, view)
+    display.SetRepresentationType(representation)
+    simple.ColorBy(display, ("POINTS", "RTData"))
+    display.RescaleTransferFunctionToDataRange(True, False)
+    view.ResetCamera()
+    camera = view.GetActiveCamera()
+    camera.Azimuth(30)
+    camera.Elevation(20)
+    view.ResetCamera()
+    return screenshot_rgb(view, path), view, display
+
+
 def info(proxy, name):
     """An information-only property of `proxy`, fetched again from the server."""
     proxy.UpdatePropertyInformation()
@@ -115,8 +140,17 @@ def lit_pixels(pixels, threshold=8):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
-        sys.exit("usage: pvbatch gatun_sample.py <GatunPlugin.so> <out.gtn>")
+    if len(sys.argv) not in (3, 5):
+        sys.exit("usage: pvbatch gatun_sample.py <GatunPlugin.so> <out.gtn> [gatun.png projected.png]")
     simple.LoadPlugin(sys.argv[1], remote=False, ns=globals())
     make_sample(sys.argv[2])
     print("wrote", sys.argv[2])
+    if len(sys.argv) == 5:
+        mesh = simple.OpenDataFile(sys.argv[2])
+        for png, representation in ((sys.argv[3], "Gatun Volume"), (sys.argv[4], "Volume")):
+            pixels, view, _ = gatun_volume_screenshot(mesh, png, representation)
+            # Hidden: a streaming Gatun Volume gives the reader's output back to the mesh.
+            simple.Hide(mesh, view)
+            if lit_pixels(pixels) < 0.05 * len(pixels):
+                sys.exit("the reference image %s is blank" % png)
+            print("wrote", png)

@@ -1,0 +1,107 @@
+#!/bin/bash
+# Client/server test of the Gatun plugin: a pvserver (one process, or <ranks> under mpiexec)
+# that loads the plugin at start-up, and a Python client (TestGatunClientServer.py) that
+# connects, loads the plugin on both sides, opens a .gtn and renders it as Gatun Volume.
+#
+#   TestGatunClientServer.sh <pvbatch> <pvserver> <mpiexec or -> <GatunPlugin.so> <ranks> <scratch>
+#
+# Starts an Xvfb of its own (the server renders, the client shows the image) with -displayfd,
+# which picks a display number nobody uses: xvfb-run -a can pick one that another Xvfb on the
+# machine already serves, and the MPI ranks then die with "bad X server connection". Needs
+# PYTHONPATH with ParaView's Python modules. Every process has a timeout; the server and the
+# Xvfb are killed on exit.
+set -euo pipefail
+if [ $# -ne 6 ]; then
+  echo "usage: $0 <pvbatch> <pvserver> <mpiexec or -> <GatunPlugin.so> <ranks> <scratch>" >&2
+  exit 2
+fi
+pvbatch=$1 pvserver=$2 mpiexec=$3 plugin=$4 ranks=$5 scratch=$6
+here=$(cd "$(dirname "$0")" && pwd)
+mkdir -p "$scratch"
+
+# One retry, only when an X client could not connect to our Xvfb ("bad X server connection"):
+# on a machine shared with other jobs their X servers can take over a display number
+# (abstract X sockets are per network namespace, lock files per /tmp). Nothing else is retried.
+if [ -z "${GATUN_CS_ATTEMPT:-}" ]; then
+  for attempt in 1 2; do
+    rc=0
+    GATUN_CS_ATTEMPT=$attempt bash "$0" "$@" 2>&1 | tee "$scratch/attempt-$attempt.log" || rc=$?
+    [ "$rc" -eq 0 ] && exit 0
+    grep -q "bad X server connection" "$scratch"/*.log "$scratch/attempt-$attempt.log" 2> /dev/null || exit "$rc"
+    echo "attempt $attempt: an X client could not connect to the test's Xvfb; trying again" >&2
+    rm -f "$scratch"/*.log
+  done
+  exit 1
+fi
+
+gtn=$scratch/cs-sample.gtn log=$scratch/pvserver.log
+rm -f "$log" "$scratch"/client-server-*.png
+reference=$scratch/builtin-gatun.png reference_pt=$scratch/builtin-projected.png
+server_pid="" xvfb_pid=""
+cleanup() {
+  if [ -n "$server_pid" ] && kill -0 "$server_pid" 2> /dev/null; then
+    kill -TERM -- "-$server_pid" 2> /dev/null || true
+    sleep 1
+    kill -KILL -- "-$server_pid" 2> /dev/null || true
+  fi
+  if [ -n "$xvfb_pid" ]; then
+    kill "$xvfb_pid" 2> /dev/null || true
+  fi
+}
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*" >&2
+  [ -f "$log" ] && { echo "---- pvserver log ----" >&2; tail -n 30 "$log" >&2; }
+  exit 1
+}
+
+# 0. The X server.
+command -v Xvfb > /dev/null || fail "Xvfb not found (package xvfb)"
+exec 3> "$scratch/display"
+timeout 600 Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp > "$scratch/xvfb.log" 2>&1 &
+xvfb_pid=$!
+exec 3>&-
+for _ in $(seq 1 40); do
+  [ -s "$scratch/display" ] && break
+  sleep 0.25
+done
+[ -s "$scratch/display" ] || fail "Xvfb did not start ($(cat "$scratch/xvfb.log"))"
+export DISPLAY=:$(head -n 1 "$scratch/display")
+unset XAUTHORITY
+echo "Xvfb on $DISPLAY"
+
+# 1. The file and the built-in session's image of the scene.
+timeout 240 "$pvbatch" "$here/../Python/gatun_sample.py" "$plugin" "$gtn" "$reference" "$reference_pt" \
+  > "$scratch/pvbatch.log" 2>&1 || { cat "$scratch/pvbatch.log" >&2; fail "pvbatch (built-in reference)"; }
+
+# 2. The server, on a free port, in a process group of its own (killed as a whole on exit).
+port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("localhost", 0)); print(s.getsockname()[1])')
+server=("$pvserver" --dr --server-port="$port" --plugin-search-paths="$(dirname "$plugin")" --plugins=GatunPlugin)
+if [ "$ranks" -gt 1 ]; then
+  [ "$mpiexec" != "-" ] && command -v "$mpiexec" > /dev/null || fail "mpiexec not found (package openmpi-bin)"
+  # As root in CI containers; more ranks than cores is fine for a test.
+  server=("$mpiexec" --allow-run-as-root --oversubscribe -n "$ranks" "${server[@]}")
+fi
+echo "starting: ${server[*]}"
+setsid timeout 300 "${server[@]}" > "$log" 2>&1 &
+server_pid=$!
+for _ in $(seq 1 120); do
+  grep -q "Accepting connection" "$log" 2> /dev/null && break
+  kill -0 "$server_pid" 2> /dev/null || fail "pvserver exited before accepting connections"
+  sleep 0.5
+done
+grep -q "Accepting connection" "$log" || fail "pvserver did not accept connections within 60 s"
+
+# 3. The client.
+timeout 240 /usr/bin/python3 "$here/TestGatunClientServer.py" "$plugin" "$port" "$ranks" "$gtn" \
+  "$reference" "$reference_pt" "$scratch" || fail "client"
+
+# pvserver ends when its client disconnects.
+for _ in $(seq 1 40); do
+  kill -0 "$server_pid" 2> /dev/null || break
+  sleep 0.5
+done
+if grep -E "ERR\||Segmentation|signal" "$log" > /dev/null; then
+  fail "the server logged errors"
+fi
+echo "pvserver ($ranks rank(s)) and client: passed"
