@@ -948,8 +948,9 @@ void vtkGatunStreamingRayCaster::RenderInternal(
   if (!status)
   {
     this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
-    vtkErrorMacro("Rendering " << (frame.Path.empty() ? std::string("the input") : "'" + frame.Path + "'")
-                               << " failed: " << status.message());
+    const std::string what =
+      frame.Path.empty() ? std::string("the input") : "'" + frame.Path + "'";
+    vtkErrorMacro("Rendering " << what << " failed: " << status.message());
     return;
   }
   if (!aborted)

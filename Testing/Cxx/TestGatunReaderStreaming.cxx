@@ -62,7 +62,7 @@ void Check(bool ok, const std::string& what)
   Failures += ok ? 0 : 1;
 }
 
-// Counts the errors an object reports (and keeps them off stderr's way of failing nothing).
+// Collects the errors an object reports.
 struct ErrorLog
 {
   std::vector<std::string> Messages;
@@ -97,7 +97,8 @@ public:
   vtkSetMacro(Want, int);
 
 protected:
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector** in, vtkInformationVector*) override
+  int RequestUpdateExtent(
+    vtkInformation*, vtkInformationVector** in, vtkInformationVector*) override
   {
     in[0]->GetInformationObject(0)->Set(vtkGatunReader::STREAMING_ONLY(), this->Want);
     return 1;
@@ -187,10 +188,12 @@ long Lit(const std::vector<unsigned char>& image, const std::vector<unsigned cha
   long n = 0;
   for (size_t k = 0; k + 2 < image.size(); k += 3)
   {
-    n += (std::abs(int(image[k]) - background[k]) > 2 || std::abs(int(image[k + 1]) - background[k + 1]) > 2 ||
-           std::abs(int(image[k + 2]) - background[k + 2]) > 2)
-      ? 1
-      : 0;
+    bool differs = false;
+    for (size_t c = 0; c < 3; ++c)
+    {
+      differs = differs || std::abs(int(image[k + c]) - int(background[k + c])) > 2;
+    }
+    n += differs ? 1 : 0;
   }
   return n;
 }
@@ -351,7 +354,8 @@ int Run(const std::string& temp)
   ErrorLog orphanLog;
   orphanLog.Watch(fromOrphan);
   scene.Render(fromOrphan, bounds);
-  Check(!fromOrphan->GetLastRenderSucceeded() && orphanLog.All().find("gone.gtn") != std::string::npos,
+  Check(!fromOrphan->GetLastRenderSucceeded() &&
+      orphanLog.All().find("gone.gtn") != std::string::npos,
     "a stand-in naming a missing file is an error naming it (" + orphanLog.All() + ")");
   return 0;
 }
