@@ -313,3 +313,27 @@ gatun_add_test(gatun.render.reader_streaming
   LABELS "render;vtk")
 list(APPEND _gatun_render_tests gatun.render.reader_streaming)
 set_tests_properties(${_gatun_render_tests} PROPERTIES RESOURCE_LOCK gatun_xvfb)
+
+# ---------------------------------------------------------------- rendering benchmark
+# The paper's Figures 8-9 and the speed-versus-error chart: run by hand with
+# Testing/Benchmarks/run_render_benchmark.sh BUILD_DIR (under xvfb-run). ctest runs only a smoke
+# run (curv_small_f32 at 128^2, --check: the figures are there and sane; no speed asserted).
+add_executable(gatun_render_benchmark
+  Benchmarks/RenderBenchmark.cxx
+  "${CMAKE_SOURCE_DIR}/vtkGatun/core/test/ReferenceRenderer.cpp")
+target_include_directories(gatun_render_benchmark PRIVATE "${CMAKE_SOURCE_DIR}/vtkGatun/core/test")
+target_link_libraries(gatun_render_benchmark PRIVATE
+  gatunTestSupport Gatun::vtkGatun gatun_core gatun_openimageio
+  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2)
+target_compile_options(gatun_render_benchmark PRIVATE -Wall -Wextra)
+target_compile_definitions(gatun_render_benchmark PRIVATE
+  GATUN_DEFAULT_COMBUSTOR_DIR="${GATUN_COMBUSTOR_DIR}")
+vtk_module_autoinit(TARGETS gatun_render_benchmark
+  MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+file(MAKE_DIRECTORY "${GATUN_TEST_TEMP}/render-benchmark")
+gatun_add_test(gatun.render.benchmark.smoke
+  COMMAND ${_gatun_x} $<TARGET_FILE:gatun_render_benchmark> --quick --check
+    --temp "${GATUN_TEST_TEMP}/render-benchmark" --chart "${GATUN_TEST_TEMP}/render-benchmark/chart.png"
+    --chart-size 128
+  LABELS "benchmark-smoke;render" TIMEOUT 120)
+set_tests_properties(gatun.render.benchmark.smoke PROPERTIES RESOURCE_LOCK gatun_xvfb)
