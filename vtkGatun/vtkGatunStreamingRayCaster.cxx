@@ -475,7 +475,7 @@ double* vtkGatunStreamingRayCaster::GetBounds()
 void vtkGatunStreamingRayCaster::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   this->LastRenderSucceeded = 0;
-  this->TetsDecoded = this->TetsTouched = this->TetsSkipped = this->TetsForced = 0;
+  this->TetsDecoded = this->TetsTouched = this->TetsSkipped = this->TetsForced = this->TetsTransparent = 0;
   this->TetsFreedAtOnce = 0;
   this->PeakLiveTets = this->PeakLiveFaces = this->PeakRaysInFlight = this->PeakBytes = 0;
   this->RaysDropped = 0;
@@ -938,6 +938,7 @@ void vtkGatunStreamingRayCaster::RenderInternal(
   this->TetsSkipped = counters.tetsSkipped;
   this->TetsFreedAtOnce = counters.tetsFreedAtOnce;
   this->TetsForced = counters.tetsForced;
+  this->TetsTransparent = counters.tetsTransparent;
   this->PeakLiveTets = counters.peakLiveTets;
   this->PeakLiveFaces = counters.peakLiveFaces;
   this->PeakRaysInFlight = counters.peakRaysInFlight;
@@ -1113,6 +1114,7 @@ void vtkGatunStreamingRayCaster::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TetsSkipped: " << this->TetsSkipped << "\n";
   os << indent << "TetsFreedAtOnce: " << this->TetsFreedAtOnce << "\n";
   os << indent << "TetsForced: " << this->TetsForced << "\n";
+  os << indent << "TetsTransparent: " << this->TetsTransparent << "\n";
   os << indent << "PeakLiveTets: " << this->PeakLiveTets << "\n";
   os << indent << "PeakLiveFaces: " << this->PeakLiveFaces << "\n";
   os << indent << "PeakRaysInFlight: " << this->PeakRaysInFlight << "\n";

@@ -172,7 +172,8 @@ public:
    * What the last render did (zeros before the first). Tetrahedra "touched" had a ray through
    * them, "skipped" none (touched + skipped = decoded); "freed at once" are the skipped ones
    * proven unreachable by their classification, "forced" were processed at the end without
-   * being ready; the peaks are of tetrahedra, faces and ray ends alive at once and of
+   * being ready, "transparent" have zero opacity over their scalar range (rays pass them
+   * without integrating); the peaks are of tetrahedra, faces and ray ends alive at once and of
    * the engine's bytes; FirstPartialSeconds is the time until the first ray was finished,
    * TotalSeconds the engine's whole time; RaysDropped must be 0.
    */
@@ -181,6 +182,7 @@ public:
   vtkGetMacro(TetsSkipped, vtkTypeUInt64);
   vtkGetMacro(TetsFreedAtOnce, vtkTypeUInt64);
   vtkGetMacro(TetsForced, vtkTypeUInt64);
+  vtkGetMacro(TetsTransparent, vtkTypeUInt64);
   vtkGetMacro(PeakLiveTets, vtkTypeUInt64);
   vtkGetMacro(PeakLiveFaces, vtkTypeUInt64);
   vtkGetMacro(PeakRaysInFlight, vtkTypeUInt64);
@@ -231,6 +233,7 @@ protected:
   vtkTypeUInt64 TetsSkipped = 0;
   vtkTypeUInt64 TetsFreedAtOnce = 0;
   vtkTypeUInt64 TetsForced = 0;
+  vtkTypeUInt64 TetsTransparent = 0;
   vtkTypeUInt64 PeakLiveTets = 0;
   vtkTypeUInt64 PeakLiveFaces = 0;
   vtkTypeUInt64 PeakRaysInFlight = 0;

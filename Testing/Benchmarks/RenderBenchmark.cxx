@@ -382,7 +382,7 @@ void PrintCounters(vtkGatunStreamingRayCaster* m)
 {
   std::cout << " decoded=" << m->GetTetsDecoded() << " touched=" << m->GetTetsTouched()
             << " skipped=" << m->GetTetsSkipped() << " freed=" << m->GetTetsFreedAtOnce()
-            << " forced=" << m->GetTetsForced() << " live=" << m->GetPeakLiveTets()
+            << " forced=" << m->GetTetsForced() << " transparent=" << m->GetTetsTransparent() << " live=" << m->GetPeakLiveTets()
             << " rays=" << m->GetPeakRaysInFlight() << " bytes=" << m->GetPeakBytes()
             << " dropped=" << m->GetRaysDropped() << " engine_first=" << m->GetFirstPartialSeconds()
             << " engine_total=" << m->GetTotalSeconds();
@@ -859,7 +859,7 @@ void PrintHeader()
             << std::right << std::setw(9) << "frame1 s" << std::setw(9) << "steady s"
             << std::setw(10) << "partial s" << std::setw(10) << "peak MiB" << std::setw(8)
             << "B/tet" << std::setw(13) << "err max/RMS" << std::setw(8) << "live %"
-            << std::setw(10) << "skipped %" << std::setw(9) << "freed %" << std::setw(10)
+            << std::setw(10) << "skipped %" << std::setw(9) << "freed %" << std::setw(9) << "transp %" << std::setw(10)
             << "peak rays" << std::setw(11) << "engine MiB" << "  "
             << "vs (i): steady / 1st / mem" << "\n";
 }
@@ -882,7 +882,7 @@ void PrintRow(const Subject& s, const Row& row, const Row* base, double baseline
             << std::setw(10) << Fmt(r.Num("partial"), 3) << std::setw(10) << Fmt(peak, 1)
             << std::setw(8) << Fmt(peak * 1048576.0 / T, 0) << std::setw(13)
             << (Fmt(row.E.Max, 0) + "/" + Fmt(row.E.Rms, 2)) << std::setw(8) << pct("live")
-            << std::setw(10) << pct("skipped") << std::setw(9) << pct("freed") << std::setw(10)
+            << std::setw(10) << pct("skipped") << std::setw(9) << pct("freed") << std::setw(9) << pct("transparent") << std::setw(10)
             << (ours ? std::to_string((long long)r.Num("rays")) : "-") << std::setw(11)
             << (ours ? Fmt(r.Num("bytes") / 1048576.0, 1) : "-");
   if (base && base != &row && base->R.Ok)
@@ -1412,7 +1412,7 @@ int main(int argc, char* argv[])
                "encodes the grid in memory); steady: a second frame of the same view; partial: "
                "first progress callback after a finished ray ((i): its first frame); err: 8-bit "
                "window vs the reference rounded to 8 bits, levels of 1/255, over covered sample "
-               "pixels; live/skipped/freed: % of all tetrahedra; vs (i): (i)'s time / ours, "
+               "pixels; live/skipped/freed/transp: % of all tetrahedra (peak alive at once; no ray through them; of those, freed right after their classification; zero opacity over their scalar range, passed without integrating); vs (i): (i)'s time / ours, "
                "(i)'s first frame / our first partial, our peak / (i)'s peak.\n";
   if (!set.Chart.empty())
   {

@@ -943,6 +943,39 @@ TEST(RenderStream, OpacityNodesOffColourNodes) {
   checkView(c, "parallel along -x", makeCamera({3, 0.5, 0.5}, {0, 0.5, 0.5}, {0, 0, 1}, true, 0.75, 64, 64), tf);
 }
 
+TEST(RenderStream, TransparentTetrahedra) {
+  // Opacity 0 over s in [0, 0.4]: the tetrahedra of the box with every vertex at x <= 0.4 are
+  // transparent; rays walk through them without integrating and the image must not change.
+  TransferFunction tf;
+  tf.colorX = {0, 0.4, 0.7, 1};
+  tf.colorRGB = {{1, 0, 0}, {0.2, 0.9, 0.1}, {0.1, 0.3, 1}, {1, 1, 0.2}};
+  tf.opacityX = tf.colorX;
+  tf.opacity = {0, 0, 0.8, 0.3};
+  tf.unitDistance = 0.25;
+  const Case c = prepare("box s=x n=8", boxSx(8));
+  const Camera cam = makeCamera({2.2, 1.7, 1.9}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 64, 64);
+  checkView(c, "perspective 60 oblique, transparent below 0.4", cam, tf);
+  const std::vector<double> v = pointValues(c.mesh, "s");
+  uint64_t expected = 0;
+  for (size_t t = 0; t < c.mesh.tetCount(); ++t) {
+    double hi = -1e300;
+    for (int k = 0; k < 4; ++k) hi = std::max(hi, v[c.mesh.tets[4 * t + k]]);
+    expected += hi <= 0.4 ? 1 : 0;
+  }
+  ASSERT_GT(expected, 0u);
+  const EngineRun run = runEngine(c.bytes, "s", false, cam, tf, Integrator::Exact, 0);
+  ASSERT_TRUE(run.status.isOk()) << run.status.message();
+  EXPECT_EQ(run.counters.tetsTransparent, expected);
+  // Everything transparent: every tetrahedron counted, a blank image, still no dropped ray.
+  TransferFunction none = tf;
+  none.opacity = {0, 0, 0, 0};
+  const EngineRun blank = runEngine(c.bytes, "s", false, cam, none, Integrator::Exact, 0);
+  ASSERT_TRUE(blank.status.isOk()) << blank.status.message();
+  EXPECT_EQ(blank.counters.tetsTransparent, c.mesh.tetCount());
+  EXPECT_EQ(blank.counters.raysDropped, 0u);
+  EXPECT_EQ(*std::max_element(blank.image.rgba.begin(), blank.image.rgba.end()), 0.0f);
+}
+
 TEST(RenderStream, CellScalars) {
   const Case cases[] = {prepare("box c=x n=8", boxSx(8), true), prepare("nested shells", nestedShells(10), true)};
   for (const Case& c : cases) {

@@ -47,6 +47,9 @@ struct TransferFunction {
   double unitDistance = 1.0;
   std::array<double, 3> color(double s) const;
   double opacityAt(double s) const;
+  /// True when the opacity is 0 everywhere on [lo, hi] (piecewise linear: at both ends and at
+  /// every node between); false for NaN.
+  bool transparentOver(double lo, double hi) const;
 };
 
 enum class Integrator : uint8_t {
@@ -79,8 +82,11 @@ struct RenderOptions {
 /// of those, "freed at once" were proven unreachable by their classification (outside the view
 /// or between pixel centres) and freed right after it. touched + skipped = decoded. "forced"
 /// were processed at the end without being ready (visibility cycles, degenerate cases).
+/// "transparent" tetrahedra have zero opacity over their whole scalar range: rays walk through
+/// them without integrating (they are counted whether or not a ray reached them).
 struct RenderCounters {
   uint64_t tetsDecoded = 0, tetsTouched = 0, tetsSkipped = 0, tetsFreedAtOnce = 0, tetsForced = 0;
+  uint64_t tetsTransparent = 0;
   uint64_t peakLiveTets = 0, peakLiveFaces = 0, peakRaysInFlight = 0, peakBytes = 0;
   uint64_t segments = 0, pieces = 0;
   uint64_t raysDropped = 0; // subsegments that could not be continued (must be 0; tested)

@@ -396,6 +396,10 @@ uint32_t StreamingRayCaster::admit(const DecodedTet& dt) {
   }
   for (int k = 0; k < 4; ++k) Tets[id].face[k] = hookFace(id, k, st);
   classify(Tets[id]);
+  const double* sv = Tets[id].s;
+  Tets[id].transparent = Tf.transparentOver(std::min(std::min(sv[0], sv[1]), std::min(sv[2], sv[3])),
+                                            std::max(std::max(sv[0], sv[1]), std::max(sv[2], sv[3])));
+  C.tetsTransparent += Tets[id].transparent ? 1 : 0;
   if (raw || reachesNoPixel(Tets[id])) {
     ++C.tetsSkipped;
     ++C.tetsFreedAtOnce;
@@ -522,10 +526,10 @@ void StreamingRayCaster::advance(uint32_t r, uint32_t tid) {
   const double s0 = Scalar.cellData ? t.s[0] : ray.s; // cell scalars: the tetrahedron's own value
   if (ray.dir > 0) {
     tx = std::max(tx, ray.t);
-    ray.acc.over(clipped(s0, sx, ray.t, tx, pixel));
+    if (!t.transparent) ray.acc.over(clipped(s0, sx, ray.t, tx, pixel));
   } else {
     tx = std::min(tx, ray.t);
-    ray.acc.under(clipped(sx, s0, tx, ray.t, pixel));
+    if (!t.transparent) ray.acc.under(clipped(sx, s0, tx, ray.t, pixel));
   }
   ray.t = tx;
   ray.s = sx;
@@ -543,7 +547,7 @@ void StreamingRayCaster::meet(uint32_t fr, uint32_t br, uint32_t tid) {
   SubRay& f = Rays[fr];
   SubRay& b = Rays[br];
   const double sf = Scalar.cellData ? Tets[tid].s[0] : f.s, sb = Scalar.cellData ? Tets[tid].s[0] : b.s;
-  if (b.t > f.t) f.acc.over(clipped(sf, sb, f.t, b.t, Segments[f.segment].pixel));
+  if (b.t > f.t && !Tets[tid].transparent) f.acc.over(clipped(sf, sb, f.t, b.t, Segments[f.segment].pixel));
   ++C.pieces;
   finishRay(fr);
   finishRay(br);

@@ -54,6 +54,7 @@ struct LiveTet {
   double s[4];
   uint8_t groupPlus = 0, groupMinus = 0; // faces by sign of projected area (radix-3 table)
   bool queued = false, resident = false, alive = false;
+  bool transparent = false; // zero opacity over its scalar range: rays pass without integrating
 };
 
 /// A tetrahedron as the decoding thread hands it over: adjacency plus copies of what the caster

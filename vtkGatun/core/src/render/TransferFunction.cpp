@@ -30,4 +30,11 @@ double TransferFunction::opacityAt(double s) const {
   return evaluate<double>(opacityX, opacity, s, [](double a, double b, double w) { return a + (b - a) * w; }, 0.0);
 }
 
+bool TransferFunction::transparentOver(double lo, double hi) const {
+  if (!(lo <= hi) || opacityAt(lo) != 0.0 || opacityAt(hi) != 0.0) return false;
+  for (size_t k = 0; k < opacityX.size(); ++k)
+    if (opacityX[k] > lo && opacityX[k] < hi && opacity[k] != 0.0) return false;
+  return true;
+}
+
 } // namespace gatun
