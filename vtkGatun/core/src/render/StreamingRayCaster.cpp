@@ -276,43 +276,69 @@ void StreamingRayCaster::freeFace(uint32_t id) {
   --LiveFaceCount;
 }
 
-uint32_t StreamingRayCaster::hookFace(uint32_t tet, int k, const StreamTet& st) {
-  uint32_t v[3], n = 0;
-  for (int j = 0; j < 4; ++j)
-    if (j != k) v[n++] = st.v[j];
-  std::sort(v, v + 3);
-  const FaceKey key{v[0], v[1], v[2]};
+void FacePairing::pair(const StreamTet& st, uint32_t token[4]) {
+  for (int k = 0; k < 4; ++k) {
+    token[k] = kNone;
+    const FaceKind kind = st.face[k].kind;
+    if (kind != FaceKind::Earlier && kind != FaceKind::Later) continue;
+    uint32_t v[3], n = 0;
+    for (int j = 0; j < 4; ++j)
+      if (j != k) v[n++] = st.v[j];
+    std::sort(v, v + 3);
+    const FaceKey key{v[0], v[1], v[2]};
+    if (kind == FaceKind::Earlier) {
+      auto it = Map.find(key);
+      if (it == Map.end()) continue;
+      token[k] = it->second;
+      Free.push_back(it->second);
+      Map.erase(it);
+      continue;
+    }
+    uint32_t t = Next;
+    if (!Free.empty()) {
+      t = Free.back();
+      Free.pop_back();
+    } else {
+      ++Next;
+    }
+    Map[key] = t;
+    token[k] = t;
+  }
+}
+
+uint32_t StreamingRayCaster::hookFace(uint32_t tet, int k, const DecodedTet& d) {
+  const StreamTet& st = d.st;
   uint32_t id = kNone;
   switch (st.face[k].kind) {
     case FaceKind::Boundary:
       id = uint32_t(st.face[k].id);
       break;
-    case FaceKind::Earlier: {
-      auto it = Pending.find(key);
-      if (it != Pending.end()) {
-        id = it->second;
-        Pending.erase(it);
-      }
+    case FaceKind::Earlier:
+      if (d.token[k] != kNone) id = TokenFace[d.token[k]];
       break;
-    }
     case FaceKind::Later:
-      id = newFace(v, false);
-      Pending[key] = id;
+      if (d.token[k] >= TokenFace.size()) TokenFace.resize(std::max<size_t>(2 * TokenFace.size(), d.token[k] + 1), kNone);
       break;
     case FaceKind::None: break;
   }
-  if (id == kNone) id = newFace(v, false); // raw tetrahedra: an isolated face
+  if (id == kNone) { // a new face (the first side of a pair, or an isolated face of a raw tetrahedron)
+    uint32_t v[3], n = 0;
+    for (int j = 0; j < 4; ++j)
+      if (j != k) v[n++] = st.v[j];
+    id = newFace(v, false);
+    if (st.face[k].kind == FaceKind::Later) TokenFace[d.token[k]] = id;
+  }
   LiveFace& f = Faces[id];
   (f.tet[0] == kNone ? f.tet[0] : f.tet[1]) = tet;
   return id;
 }
 
-void StreamingRayCaster::classify(LiveTet& t) const {
+void StreamingRayCaster::classify(const double (*p)[3], uint8_t& plus, uint8_t& minus) const {
   int index = 0, pow3 = 1;
   for (int k = 0; k < 4; ++k, pow3 *= 3) {
-    const double* a = t.p[kFace[k][0]];
-    const double* b = t.p[kFace[k][1]];
-    const double* c = t.p[kFace[k][2]];
+    const double* a = p[kFace[k][0]];
+    const double* b = p[kFace[k][1]];
+    const double* c = p[kFace[k][2]];
     double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]}, n[3];
     cross(e1, e2, n);
     double view[3];
@@ -324,8 +350,8 @@ void StreamingRayCaster::classify(LiveTet& t) const {
     const double sgn = dot(n, view);
     index += pow3 * (sgn > 0 ? 2 : sgn < 0 ? 0 : 1);
   }
-  t.groupPlus = kReadiness.plus[index];
-  t.groupMinus = kReadiness.minus[index];
+  plus = kReadiness.plus[index];
+  minus = kReadiness.minus[index];
 }
 
 bool StreamingRayCaster::ready(const LiveTet& t) const {
@@ -341,9 +367,9 @@ bool StreamingRayCaster::ready(const LiveTet& t) const {
 
 // True when no pixel ray can cross the tetrahedron: its screen box holds no pixel centre, or the
 // few centres it holds miss every face.
-bool StreamingRayCaster::reachesNoPixel(const LiveTet& t) const {
+bool StreamingRayCaster::reachesNoPixel(const uint32_t v[4], const double (*p)[3]) const {
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  if (!screenBox(t.p, 4, xmin, xmax, ymin, ymax)) return false; // meets the eye's plane
+  if (!screenBox(p, 4, xmin, xmax, ymin, ymax)) return false; // meets the eye's plane
   // Pixel centres (with jitter) inside the closed box, with a margin for rounding.
   const double m = 1e-6;
   auto clampIndex = [](double v, int hi) { return int(std::max(-1.0, std::min(double(hi) + 1.0, v))); };
@@ -357,20 +383,27 @@ bool StreamingRayCaster::reachesNoPixel(const LiveTet& t) const {
     for (int i = i0; i <= i1; ++i) {
       RayLine l = lineOf(uint32_t(j) * uint32_t(Cam.width) + uint32_t(i));
       for (int k = 0; k < 4; ++k) {
-        uint32_t id[3] = {t.v[kFace[k][0]], t.v[kFace[k][1]], t.v[kFace[k][2]]};
-        const double* p[3] = {t.p[kFace[k][0]], t.p[kFace[k][1]], t.p[kFace[k][2]]};
+        uint32_t id[3] = {v[kFace[k][0]], v[kFace[k][1]], v[kFace[k][2]]};
+        const double* q[3] = {p[kFace[k][0]], p[kFace[k][1]], p[kFace[k][2]]};
         double w[3];
-        if (crossTriangle(l, id, p, w)) return false;
+        if (crossTriangle(l, id, q, w)) return false;
       }
     }
   return true;
 }
 
-void StreamingRayCaster::fill(DecodedTet& d) const {
+void StreamingRayCaster::fill(DecodedTet& d) {
+  bool raw = false;
   for (int k = 0; k < 4; ++k) {
     Stream.position(d.st.v[k], d.p[k]);
     d.s[k] = Scalar.cellData ? Stream.cellValue(Scalar.which, uint32_t(std::max(0, Scalar.component))) : scalarOf(d.st.v[k]);
+    raw |= d.st.face[k].kind == FaceKind::None;
   }
+  classify(d.p, d.groupPlus, d.groupMinus);
+  d.unreachable = raw || reachesNoPixel(d.st.v, d.p);
+  d.transparent = Tf.transparentOver(std::min(std::min(d.s[0], d.s[1]), std::min(d.s[2], d.s[3])),
+                                     std::max(std::max(d.s[0], d.s[1]), std::max(d.s[2], d.s[3])));
+  Pairing.pair(d.st, d.token);
 }
 
 uint32_t StreamingRayCaster::admit(const DecodedTet& dt) {
@@ -387,20 +420,17 @@ uint32_t StreamingRayCaster::admit(const DecodedTet& dt) {
   LiveTet& t = Tets[id];
   t = LiveTet{};
   t.alive = true;
-  bool raw = false;
   for (int k = 0; k < 4; ++k) {
     t.v[k] = st.v[k];
     std::memcpy(t.p[k], dt.p[k], sizeof(t.p[k]));
     t.s[k] = dt.s[k];
-    raw |= st.face[k].kind == FaceKind::None;
   }
-  for (int k = 0; k < 4; ++k) Tets[id].face[k] = hookFace(id, k, st);
-  classify(Tets[id]);
-  const double* sv = Tets[id].s;
-  Tets[id].transparent = Tf.transparentOver(std::min(std::min(sv[0], sv[1]), std::min(sv[2], sv[3])),
-                                            std::max(std::max(sv[0], sv[1]), std::max(sv[2], sv[3])));
-  C.tetsTransparent += Tets[id].transparent ? 1 : 0;
-  if (raw || reachesNoPixel(Tets[id])) {
+  t.groupPlus = dt.groupPlus;
+  t.groupMinus = dt.groupMinus;
+  t.transparent = dt.transparent;
+  C.tetsTransparent += dt.transparent ? 1 : 0;
+  for (int k = 0; k < 4; ++k) Tets[id].face[k] = hookFace(id, k, dt);
+  if (dt.unreachable) {
     ++C.tetsSkipped;
     ++C.tetsFreedAtOnce;
     for (int k = 0; k < 4; ++k) finishSide(Tets[id].face[k], id);
@@ -661,7 +691,7 @@ void StreamingRayCaster::compose(Image& image) const {
 void StreamingRayCaster::sample() {
   uint64_t bytes = Rays.capacity() * sizeof(SubRay) + Segments.capacity() * sizeof(Segment) +
                    Faces.capacity() * sizeof(LiveFace) + Tets.capacity() * sizeof(LiveTet) +
-                   Pending.size() * (sizeof(FaceKey) + sizeof(uint32_t) + 16) + StreamBytes.load();
+                   TokenFace.capacity() * sizeof(uint32_t) + PairingBytes.load() + StreamBytes.load();
   C.peakBytes = std::max(C.peakBytes, bytes);
   C.peakRaysInFlight = std::max(C.peakRaysInFlight, RaysInFlight);
 }
@@ -718,7 +748,10 @@ void StreamingRayCaster::runSerial() {
   DecodedTet d;
   while (Stream.next(d.st)) {
     fill(d);
-    if ((C.tetsDecoded & 4095) == 0) StreamBytes = std::max(StreamBytes.load(), Stream.workingSetBytes());
+    if ((C.tetsDecoded & 4095) == 0) {
+      StreamBytes = std::max(StreamBytes.load(), Stream.workingSetBytes());
+      PairingBytes = std::max(PairingBytes.load(), Pairing.bytes());
+    }
     if (!consume(d)) break;
   }
 }
@@ -745,10 +778,12 @@ void StreamingRayCaster::runPipelined() {
       }
       if (batch.size() == kBatch || (!more && !batch.empty())) {
         uint64_t ws = Stream.workingSetBytes();
+        const uint64_t pb = Pairing.bytes();
         std::unique_lock<std::mutex> lock(m);
         cv.wait(lock, [&] { return ready.size() < kMaxBatches || stop; });
         if (stop) break;
         if (ws > StreamBytes) StreamBytes = ws;
+        if (pb > PairingBytes) PairingBytes = pb;
         ready.push_back(std::move(batch));
         batch = std::vector<DecodedTet>();
         if (!spare.empty()) {

@@ -58,11 +58,16 @@ struct LiveTet {
 };
 
 /// A tetrahedron as the decoding thread hands it over: adjacency plus copies of what the caster
-/// needs, so the caster never reads the stream's growing vertex table.
+/// needs, so the caster never reads the stream's growing vertex table, and everything about it
+/// that depends only on the tetrahedron and the view (computed there, on the otherwise idle core).
 struct DecodedTet {
   StreamTet st;
   double p[4][3];
   double s[4];
+  uint32_t token[4];     // per face: the pairing slot of an interior face (kNone otherwise)
+  uint8_t groupPlus, groupMinus;
+  bool unreachable;      // raw, or no pixel ray can cross it: freed right after admission
+  bool transparent;
 };
 
 struct FaceKey {
@@ -74,6 +79,20 @@ struct FaceKeyHash {
     uint64_t h = k.a * 0x9E3779B97F4A7C15ull ^ (uint64_t(k.b) << 21) * 0xC2B2AE3D27D4EB4Full ^ uint64_t(k.c) * 0x165667B19E3779F9ull;
     return size_t(h ^ (h >> 29));
   }
+};
+
+/// Pairs the two sides of every interior face on the decoding side. A face first seen as
+/// "Later" gets a slot (token); its "Earlier" side finds the token by the face's vertices and
+/// frees it. The caster consumes tetrahedra in the same order, so it has read a token's face
+/// before the token can be handed out again, and needs only an array indexed by token.
+class FacePairing {
+public:
+  void pair(const StreamTet& st, uint32_t token[4]);
+  uint64_t bytes() const { return Map.size() * (sizeof(FaceKey) + sizeof(uint32_t) + 16) + Free.capacity() * 4; }
+private:
+  std::unordered_map<FaceKey, uint32_t, FaceKeyHash> Map;
+  std::vector<uint32_t> Free;
+  uint32_t Next = 0;
 };
 
 class StreamingRayCaster {
@@ -89,13 +108,13 @@ private:
   void buildSegments(std::vector<struct Crossing>& crossings);
   // per tetrahedron
   uint32_t admit(const DecodedTet& t);
-  uint32_t hookFace(uint32_t tet, int k, const StreamTet& st);
-  void fill(DecodedTet& d) const; // decoding side: positions and scalars of the tetrahedron
+  uint32_t hookFace(uint32_t tet, int k, const DecodedTet& d);
+  void fill(DecodedTet& d); // decoding side: positions, scalars, classification, face pairing
   bool consume(const DecodedTet& d); // false: stop (cancelled)
   void runSerial();
   void runPipelined();
-  void classify(LiveTet& t) const;
-  bool reachesNoPixel(const LiveTet& t) const;
+  void classify(const double (*p)[3], uint8_t& plus, uint8_t& minus) const;
+  bool reachesNoPixel(const uint32_t v[4], const double (*p)[3]) const;
   bool ready(const LiveTet& t) const;
   void wait(uint32_t tet);
   void process(uint32_t tet);
@@ -140,7 +159,8 @@ private:
   std::vector<LiveTet> Tets;
   std::vector<uint32_t> FreeTets;
   std::vector<uint32_t> Queue;
-  std::unordered_map<FaceKey, uint32_t, FaceKeyHash> Pending; // faces waiting for their other tet
+  FacePairing Pairing;                 // decoding side only
+  std::vector<uint32_t> TokenFace;     // caster side: pairing token -> face waiting for its other tet
   uint32_t Stamp = 0;
   uint64_t LiveTetCount = 0, LiveFaceCount = 0, RaysInFlight = 0, Dropped = 0;
   RenderCounters C;
@@ -148,6 +168,7 @@ private:
   bool FirstDone = false;
   bool Cancelled = false;
   std::atomic<uint64_t> StreamBytes{0}; // the stream's working set, as reported by the decoding side
+  std::atomic<uint64_t> PairingBytes{0};
 };
 
 } // namespace gatun
