@@ -60,7 +60,10 @@ StreamingRayCaster::StreamingRayCaster(TetStream& stream, const ScalarSelection&
 }
 
 RayLine StreamingRayCaster::lineOf(uint32_t pixel) const {
-  const int i = int(pixel % uint32_t(Cam.width)), j = int(pixel / uint32_t(Cam.width));
+  return lineOf(int(pixel % uint32_t(Cam.width)), int(pixel / uint32_t(Cam.width)));
+}
+
+RayLine StreamingRayCaster::lineOf(int i, int j) const {
   const double x = 2.0 * (i + 0.5 + kJitterX) / Cam.width - 1.0, y = 2.0 * (j + 0.5 + kJitterY) / Cam.height - 1.0;
   RayLine l;
   if (Cam.parallel) {
@@ -195,6 +198,8 @@ void StreamingRayCaster::buildSegments(std::vector<Crossing>& cr) {
     return a.pixel != b.pixel ? a.pixel < b.pixel : a.t < b.t;
   });
   const uint32_t npix = uint32_t(Cam.width) * uint32_t(Cam.height);
+  Rays.reserve(cr.size());
+  Segments.reserve(cr.size() / 2);
   auto addRay = [&](uint32_t seg, const Crossing& c, int8_t dir) {
     SubRay r;
     r.segment = seg;
@@ -202,7 +207,8 @@ void StreamingRayCaster::buildSegments(std::vector<Crossing>& cr) {
     r.s = c.s;
     r.dir = dir;
     r.face = c.face;
-    r.line = lineOf(c.pixel);
+    r.i = uint16_t(c.pixel % uint32_t(Cam.width));
+    r.j = uint16_t(c.pixel / uint32_t(Cam.width));
     Rays.push_back(r);
     ++Segments[seg].open;
     uint32_t id = uint32_t(Rays.size() - 1);
@@ -495,7 +501,7 @@ void StreamingRayCaster::finishRay(uint32_t r) {
   ray.done = true;
   --RaysInFlight;
   Segment& seg = Segments[ray.segment];
-  (ray.dir > 0 ? seg.front : seg.back) = ray.acc;
+  (ray.dir > 0 ? seg.front : seg.back) = ray.colour();
   --seg.open;
   if (!FirstDone) {
     FirstDone = true;
@@ -537,8 +543,8 @@ bool StreamingRayCaster::exitFace(const LiveTet& t, const RayLine& line, uint32_
 void StreamingRayCaster::advance(uint32_t r, uint32_t tid) {
   SubRay& ray = Rays[r];
   const LiveTet& t = Tets[tid];
-  const uint32_t pixel = Segments[ray.segment].pixel;
-  const RayLine& line = ray.line;
+  const uint32_t pixel = uint32_t(ray.j) * uint32_t(Cam.width) + ray.i;
+  const RayLine line = lineOf(ray.i, ray.j);
   int k;
   double w[3];
   if (!exitFace(t, line, ray.face, ray.dir, k, w)) {
@@ -556,10 +562,18 @@ void StreamingRayCaster::advance(uint32_t r, uint32_t tid) {
   const double s0 = Scalar.cellData ? t.s[0] : ray.s; // cell scalars: the tetrahedron's own value
   if (ray.dir > 0) {
     tx = std::max(tx, ray.t);
-    if (!t.transparent) ray.acc.over(clipped(s0, sx, ray.t, tx, pixel));
+    if (!t.transparent) {
+      Rgba acc = ray.colour();
+      acc.over(clipped(s0, sx, ray.t, tx, pixel));
+      ray.keep(acc);
+    }
   } else {
     tx = std::min(tx, ray.t);
-    if (!t.transparent) ray.acc.under(clipped(sx, s0, tx, ray.t, pixel));
+    if (!t.transparent) {
+      Rgba acc = ray.colour();
+      acc.under(clipped(sx, s0, tx, ray.t, pixel));
+      ray.keep(acc);
+    }
   }
   ray.t = tx;
   ray.s = sx;
@@ -577,7 +591,11 @@ void StreamingRayCaster::meet(uint32_t fr, uint32_t br, uint32_t tid) {
   SubRay& f = Rays[fr];
   SubRay& b = Rays[br];
   const double sf = Scalar.cellData ? Tets[tid].s[0] : f.s, sb = Scalar.cellData ? Tets[tid].s[0] : b.s;
-  if (b.t > f.t && !Tets[tid].transparent) f.acc.over(clipped(sf, sb, f.t, b.t, Segments[f.segment].pixel));
+  if (b.t > f.t && !Tets[tid].transparent) {
+    Rgba acc = f.colour();
+    acc.over(clipped(sf, sb, f.t, b.t, uint32_t(f.j) * uint32_t(Cam.width) + f.i));
+    f.keep(acc);
+  }
   ++C.pieces;
   finishRay(fr);
   finishRay(br);

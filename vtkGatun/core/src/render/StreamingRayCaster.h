@@ -16,19 +16,28 @@ namespace gatun {
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 
 /// A subsegment: one end of a segment (a stretch of a ray inside the mesh) walking towards the
-/// other end, front to back (dir +1) or back to front (dir -1).
-struct SubRay {
+/// other end, front to back (dir +1) or back to front (dir -1). One cache line: rays are visited
+/// in decode order, i.e. all over the array, so each step costs a cache miss per line it spans.
+/// For that the pixel's ray is recomputed at each step (lineOf, the same bits every time) rather
+/// than stored, and the colour so far is kept in float (its rounding, ~1e-7 per piece, stays far
+/// below an 8-bit level; the pieces themselves are integrated in double).
+struct alignas(64) SubRay {
   uint32_t segment;
   uint32_t partner = kNone; // the other subsegment of the segment, if any
   uint32_t next = kNone;    // next ray attached to the same face
   uint32_t stamp = 0;       // processing round that took it
   uint32_t face = kNone;    // face it is attached to
+  uint16_t i = 0, j = 0;    // its pixel
   double t = 0, s = 0;      // position along the ray and scalar there
-  Rgba acc;                 // front: composited front to back; back: back to front ("under")
-  RayLine line;             // the pixel's ray (kept: recomputing it per step costs a square root)
+  float acc[4] = {0, 0, 0, 0}; // front: composited front to back; back: back to front ("under")
   int8_t dir = 1;
   bool done = false;
+  Rgba colour() const { return Rgba{acc[0], acc[1], acc[2], acc[3]}; }
+  void keep(const Rgba& c) {
+    acc[0] = float(c.r); acc[1] = float(c.g); acc[2] = float(c.b); acc[3] = float(c.a);
+  }
 };
+static_assert(sizeof(SubRay) == 64, "a subsegment should fill one cache line");
 
 struct Segment {
   uint32_t pixel;
@@ -128,6 +137,7 @@ private:
   void finishRay(uint32_t ray);
   bool exitFace(const LiveTet& t, const RayLine& line, uint32_t entryFace, int dir, int& k, double w[3]) const;
   RayLine lineOf(uint32_t pixel) const;
+  RayLine lineOf(int i, int j) const;
   double scalarOf(uint32_t v) const;
   void compose(Image& image) const;
   void sample();
