@@ -1069,7 +1069,7 @@ bool EngineFrame(const Subject& s, const Job& job, gatun::Integrator integrator,
   options.sampleDistance = step;
   options.threads = 2;
   seconds = 1e300;
-  for (int repeat = 0; repeat < 2; ++repeat) // best of two: the machine is shared
+  for (int repeat = 0; repeat < 3; ++repeat) // best of three: the machine is shared
   {
     gatun::TetStream stream;
     const auto t0 = Clock::now();
@@ -1135,7 +1135,7 @@ void PrintChart(const std::vector<ChartPoint>& points, const Subject& s, int siz
 {
   std::cout << "\nSpeed versus error, " << s.Name << " at " << size << "^2 (u = unit distance; "
             << "error vs the float64 reference over covered sample pixels, levels of 1/255; "
-               "engine: float image, one frame, 2 threads, best of 2; VTK: 8-bit window, steady "
+               "engine: float image, one frame, 2 threads, best of 3; VTK: 8-bit window, steady "
                "frame, 2 threads)\n";
   std::cout << std::left << std::setw(20) << "integrator" << std::right << std::setw(10)
             << "seconds" << std::setw(12) << "max err" << std::setw(12) << "RMS err" << "\n";
@@ -1172,24 +1172,26 @@ void PrintChart(const std::vector<ChartPoint>& points, const Subject& s, int siz
 }
 
 #ifdef GATUN_HAVE_OPENIMAGEIO
-/// Log-log chart: x = RMS error (levels of 1/255), y = seconds per frame.
+/// Log-log chart: x = RMS error (levels of 1/255; below 1e-4 drawn at 1e-4), y = seconds per
+/// frame, ticks at 1, 2 and 5 of each decade.
 bool WriteChart(const std::vector<ChartPoint>& points, const std::string& title, const std::string& path)
 {
-  constexpr int W = 900, H = 620, L = 90, R = 200, T = 50, B = 70;
+  constexpr int W = 900, H = 640, L = 90, R = 200, T = 70, B = 70;
+  constexpr double kFloor = 1e-4;
   OIIO::ImageBuf buf(OIIO::ImageSpec(W, H, 3, OIIO::TypeDesc::UINT8));
   const float white[3] = { 1, 1, 1 }, black[3] = { 0, 0, 0 }, grey[3] = { 0.85f, 0.85f, 0.85f };
   OIIO::ImageBufAlgo::fill(buf, white);
   double ex0 = 1e300, ex1 = -1e300, ey0 = 1e300, ey1 = -1e300;
   for (const ChartPoint& p : points)
   {
-    const double e = std::max(p.E.Rms, 1e-4);
-    ex0 = std::min(ex0, std::floor(std::log10(e)));
-    ex1 = std::max(ex1, std::ceil(std::log10(e) + 1e-9));
-    ey0 = std::min(ey0, std::floor(std::log10(p.Seconds)));
-    ey1 = std::max(ey1, std::ceil(std::log10(p.Seconds) + 1e-9));
+    const double e = std::log10(std::max(p.E.Rms, kFloor));
+    ex0 = std::min(ex0, std::floor(e));
+    ex1 = std::max(ex1, std::ceil(e + 1e-9));
+    ey0 = std::min(ey0, std::log10(p.Seconds) - 0.05);
+    ey1 = std::max(ey1, std::log10(p.Seconds) + 0.05);
   }
   auto X = [&](double e) {
-    return L + int((std::log10(std::max(e, 1e-4)) - ex0) / (ex1 - ex0) * (W - L - R));
+    return L + int((std::log10(std::max(e, kFloor)) - ex0) / (ex1 - ex0) * (W - L - R));
   };
   auto Y = [&](double s) { return H - B - int((std::log10(s) - ey0) / (ey1 - ey0) * (H - T - B)); };
   const std::string font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
@@ -1200,17 +1202,27 @@ bool WriteChart(const std::vector<ChartPoint>& points, const std::string& title,
   for (double d = ex0; d <= ex1 + 1e-9; d += 1)
   {
     OIIO::ImageBufAlgo::render_line(buf, X(std::pow(10, d)), T, X(std::pow(10, d)), H - B, grey);
-    text(X(std::pow(10, d)) - 18, H - B + 22, "1e" + std::to_string(int(d)));
+    text(X(std::pow(10, d)) - 18, H - B + 22, (d == ex0 ? "<=1e" : "1e") + std::to_string(int(d)));
   }
-  for (double d = ey0; d <= ey1 + 1e-9; d += 1)
+  for (int d = int(std::floor(ey0)); d <= int(std::ceil(ey1)); ++d)
   {
-    OIIO::ImageBufAlgo::render_line(buf, L, Y(std::pow(10, d)), W - R, Y(std::pow(10, d)), grey);
-    text(L - 50, Y(std::pow(10, d)) + 5, "1e" + std::to_string(int(d)));
+    for (double m : { 1.0, 2.0, 5.0 })
+    {
+      const double v = m * std::pow(10.0, d);
+      if (std::log10(v) < ey0 || std::log10(v) > ey1)
+      {
+        continue;
+      }
+      OIIO::ImageBufAlgo::render_line(buf, L, Y(v), W - R, Y(v), grey);
+      std::ostringstream label;
+      label << v;
+      text(L - 60, Y(v) + 5, label.str() + " s");
+    }
   }
   OIIO::ImageBufAlgo::render_box(buf, L, T, W - R, H - B, black);
-  text(L, 30, title, 17);
-  text((L + W - R) / 2 - 150, H - 20, "RMS error vs float64 reference (levels of 1/255)");
-  text(8, T - 12, "seconds per frame");
+  text(L, 28, title, 17);
+  text(L, 55, "seconds per frame (log)");
+  text((L + W - R) / 2 - 200, H - 20, "RMS error vs the float64 reference, levels of 1/255 (log)");
   const std::map<std::string, std::array<float, 3>> colours = { { "Exact", { 0.8f, 0.1f, 0.1f } },
     { "Sampled", { 0.1f, 0.3f, 0.8f } }, { "VTK", { 0.1f, 0.6f, 0.2f } } };
   int legend = T + 10;
