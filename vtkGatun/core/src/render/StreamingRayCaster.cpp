@@ -282,6 +282,57 @@ void StreamingRayCaster::freeFace(uint32_t id) {
   --LiveFaceCount;
 }
 
+bool FacePairing::take(const FaceKey& k, uint32_t& token) {
+  if (Slots.empty()) return false;
+  const size_t mask = Slots.size() - 1;
+  size_t i = home(k);
+  while (!(Slots[i].key == k)) {
+    if (Slots[i].key.a == kNone) return false;
+    i = (i + 1) & mask;
+  }
+  token = Slots[i].token;
+  // Backward shift: move later entries of the probe run into the hole when that keeps them
+  // reachable from their home slot, so no tombstones are needed.
+  for (size_t hole = i, j = (i + 1) & mask;; j = (j + 1) & mask) {
+    if (Slots[j].key.a == kNone) {
+      Slots[hole].key.a = kNone;
+      break;
+    }
+    const size_t h = home(Slots[j].key);
+    if (((j - h) & mask) >= ((j - hole) & mask)) {
+      Slots[hole] = Slots[j];
+      hole = j;
+    }
+  }
+  --Used;
+  return true;
+}
+
+void FacePairing::put(const FaceKey& k, uint32_t token) {
+  if (2 * (Used + 1) > Slots.size()) grow();
+  const size_t mask = Slots.size() - 1;
+  size_t i = home(k);
+  for (; Slots[i].key.a != kNone; i = (i + 1) & mask)
+    if (Slots[i].key == k) { // a face named twice (non-manifold input): the last one wins
+      Slots[i].token = token;
+      return;
+    }
+  Slots[i].key = k;
+  Slots[i].token = token;
+  ++Used;
+}
+
+void FacePairing::grow() {
+  std::vector<Slot> old;
+  old.swap(Slots);
+  Slots.assign(std::max<size_t>(1024, 2 * old.size()), Slot{});
+  Shift = 64;
+  for (size_t n = Slots.size(); n > 1; n >>= 1) --Shift;
+  Used = 0;
+  for (const Slot& s : old)
+    if (s.key.a != kNone) put(s.key, s.token);
+}
+
 void FacePairing::pair(const StreamTet& st, uint32_t token[4]) {
   for (int k = 0; k < 4; ++k) {
     token[k] = kNone;
@@ -293,11 +344,8 @@ void FacePairing::pair(const StreamTet& st, uint32_t token[4]) {
     std::sort(v, v + 3);
     const FaceKey key{v[0], v[1], v[2]};
     if (kind == FaceKind::Earlier) {
-      auto it = Map.find(key);
-      if (it == Map.end()) continue;
-      token[k] = it->second;
-      Free.push_back(it->second);
-      Map.erase(it);
+      if (take(key, token[k])) Free.push_back(token[k]);
+      else token[k] = kNone;
       continue;
     }
     uint32_t t = Next;
@@ -307,7 +355,7 @@ void FacePairing::pair(const StreamTet& st, uint32_t token[4]) {
     } else {
       ++Next;
     }
-    Map[key] = t;
+    put(key, t);
     token[k] = t;
   }
 }

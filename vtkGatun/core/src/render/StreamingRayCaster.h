@@ -97,9 +97,22 @@ struct FaceKeyHash {
 class FacePairing {
 public:
   void pair(const StreamTet& st, uint32_t token[4]);
-  uint64_t bytes() const { return Map.size() * (sizeof(FaceKey) + sizeof(uint32_t) + 16) + Free.capacity() * 4; }
+  uint64_t bytes() const { return Slots.capacity() * sizeof(Slot) + Free.capacity() * 4; }
 private:
-  std::unordered_map<FaceKey, uint32_t, FaceKeyHash> Map;
+  // Open addressing with linear probing and backward-shift deletion: the open faces are the
+  // decoder's cut border, a small, hot set (std::unordered_map cost a node allocation per face).
+  struct Slot {
+    FaceKey key{kNone, 0, 0}; // key.a == kNone: empty
+    uint32_t token = 0;
+  };
+  // The high bits of a multiplicative hash (the low bits of FaceKeyHash mix poorly).
+  size_t home(const FaceKey& k) const { return size_t((uint64_t(FaceKeyHash()(k)) * 0x9E3779B97F4A7C15ull) >> Shift); }
+  bool take(const FaceKey& k, uint32_t& token); // find and remove
+  void put(const FaceKey& k, uint32_t token);
+  void grow();
+  std::vector<Slot> Slots; // a power of two
+  size_t Used = 0;
+  int Shift = 64;
   std::vector<uint32_t> Free;
   uint32_t Next = 0;
 };
