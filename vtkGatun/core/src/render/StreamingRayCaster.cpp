@@ -185,8 +185,16 @@ void StreamingRayCaster::projectBoundary() {
   for (int part = 1; part < nt; ++part) pool.emplace_back(work, part);
   work(0);
   for (auto& th : pool) th.join();
-  std::vector<Crossing> crossings = std::move(parts[0]);
-  for (int part = 1; part < nt; ++part) crossings.insert(crossings.end(), parts[size_t(part)].begin(), parts[size_t(part)].end());
+  // One buffer of the exact size, each part freed once copied: the crossings are the largest
+  // thing of the setup (24 bytes per subsegment), and growing them would double the peak.
+  size_t total = 0;
+  for (const auto& part : parts) total += part.size();
+  std::vector<Crossing> crossings;
+  crossings.reserve(total);
+  for (auto& part : parts) {
+    crossings.insert(crossings.end(), part.begin(), part.end());
+    std::vector<Crossing>().swap(part);
+  }
   buildSegments(crossings);
 }
 
@@ -549,7 +557,7 @@ void StreamingRayCaster::finishRay(uint32_t r) {
   ray.done = true;
   --RaysInFlight;
   Segment& seg = Segments[ray.segment];
-  (ray.dir > 0 ? seg.front : seg.back) = ray.colour();
+  (ray.dir > 0 ? seg.front : seg.back) = ray.acc;
   --seg.open;
   if (!FirstDone) {
     FirstDone = true;
@@ -745,8 +753,8 @@ void StreamingRayCaster::compose(Image& image) const {
   for (uint32_t p = 0; p + 1 < PixelSegments.size(); ++p) {
     Rgba px;
     for (uint32_t s = PixelSegments[p]; s < PixelSegments[p + 1]; ++s) {
-      Rgba seg = Segments[s].front;
-      seg.over(Segments[s].back);
+      Rgba seg = Segments[s].front.get();
+      seg.over(Segments[s].back.get());
       px.over(seg);
     }
     float* o = &image.rgba[size_t(p) * 4];

@@ -21,6 +21,15 @@ constexpr uint32_t kNone = 0xFFFFFFFFu;
 /// For that the pixel's ray is recomputed at each step (lineOf, the same bits every time) rather
 /// than stored, and the colour so far is kept in float (its rounding, ~1e-7 per piece, stays far
 /// below an 8-bit level; the pieces themselves are integrated in double).
+/// Premultiplied RGBA kept in float between pieces (see SubRay).
+struct Rgba4f {
+  float c[4] = {0, 0, 0, 0};
+  Rgba get() const { return Rgba{c[0], c[1], c[2], c[3]}; }
+  void set(const Rgba& v) {
+    c[0] = float(v.r); c[1] = float(v.g); c[2] = float(v.b); c[3] = float(v.a);
+  }
+};
+
 struct alignas(64) SubRay {
   uint32_t segment;
   uint32_t partner = kNone; // the other subsegment of the segment, if any
@@ -29,20 +38,18 @@ struct alignas(64) SubRay {
   uint32_t face = kNone;    // face it is attached to
   uint16_t i = 0, j = 0;    // its pixel
   double t = 0, s = 0;      // position along the ray and scalar there
-  float acc[4] = {0, 0, 0, 0}; // front: composited front to back; back: back to front ("under")
+  Rgba4f acc;               // front: composited front to back; back: back to front ("under")
   int8_t dir = 1;
   bool done = false;
-  Rgba colour() const { return Rgba{acc[0], acc[1], acc[2], acc[3]}; }
-  void keep(const Rgba& c) {
-    acc[0] = float(c.r); acc[1] = float(c.g); acc[2] = float(c.b); acc[3] = float(c.a);
-  }
+  Rgba colour() const { return acc.get(); }
+  void keep(const Rgba& c) { acc.set(c); }
 };
 static_assert(sizeof(SubRay) == 64, "a subsegment should fill one cache line");
 
 struct Segment {
   uint32_t pixel;
-  Rgba front, back;
-  uint8_t open = 0; // subsegments still walking
+  Rgba4f front, back; // what each subsegment composited (float: as the subsegments keep it)
+  uint8_t open = 0;   // subsegments still walking
 };
 
 /// A face seen by at least one decoded tetrahedron, alive while some side still needs it.
