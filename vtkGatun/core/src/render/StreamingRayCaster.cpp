@@ -12,6 +12,60 @@
 
 namespace gatun {
 
+class PieceIntegrator {
+public:
+  static constexpr size_t kBatch = 4096, kMaxBatches = 8;
+  std::mutex M;
+  std::condition_variable Cv;
+  std::deque<std::vector<PieceRecord>> Ready;
+  std::vector<std::vector<PieceRecord>> Spare;
+  std::vector<PieceRecord> Filling; // the caster's
+  bool Done = false;
+  std::thread Worker;
+
+  /// Caster side: hand the filled batch over (waiting while kMaxBatches are queued).
+  void handOver() {
+    std::unique_lock<std::mutex> lock(M);
+    Cv.wait(lock, [&] { return Ready.size() < kMaxBatches; });
+    Ready.push_back(std::move(Filling));
+    Filling = std::vector<PieceRecord>();
+    if (!Spare.empty()) {
+      Filling = std::move(Spare.back());
+      Spare.pop_back();
+    }
+    Filling.clear();
+    Filling.reserve(kBatch);
+    Cv.notify_all();
+  }
+  /// Integrating side: the next batch (the previous one goes back to the spares), or false when
+  /// the caster is done and nothing is left.
+  bool take(std::vector<PieceRecord>& batch) {
+    std::unique_lock<std::mutex> lock(M);
+    if (batch.capacity()) {
+      batch.clear();
+      Spare.push_back(std::move(batch));
+      batch = std::vector<PieceRecord>();
+    }
+    Cv.wait(lock, [&] { return !Ready.empty() || Done; });
+    if (Ready.empty()) return false;
+    batch = std::move(Ready.front());
+    Ready.pop_front();
+    Cv.notify_all();
+    return true;
+  }
+  /// Caster side: hand over what is left and wait until all of it is composited.
+  void finish() {
+    if (!Worker.joinable()) return;
+    if (!Filling.empty()) handOver();
+    {
+      std::lock_guard<std::mutex> lock(M);
+      Done = true;
+      Cv.notify_all();
+    }
+    Worker.join();
+  }
+};
+
 struct Crossing {
   uint32_t pixel;
   uint32_t face;
@@ -57,6 +111,10 @@ StreamingRayCaster::StreamingRayCaster(TetStream& stream, const ScalarSelection&
   TanHalf = std::tan(0.5 * Cam.viewAngle * M_PI / 180.0);
   Aspect = double(Cam.width) / double(Cam.height);
   Step = Opt.sampleDistance > 0 ? Opt.sampleDistance : Tf.unitDistance / 4;
+}
+
+StreamingRayCaster::~StreamingRayCaster() {
+  if (Integrator) Integrator->finish();
 }
 
 RayLine StreamingRayCaster::lineOf(uint32_t pixel) const {
@@ -235,7 +293,7 @@ void StreamingRayCaster::buildSegments(std::vector<Crossing>& cr) {
     // which the readiness argument needs.
     for (size_t k = i; k + 1 < j; k += 2) {
       if (cr[k + 1].t <= 0 || cr[k].t >= lim) continue; // wholly behind the origin or beyond the limit
-      Segments.push_back({cr[k].pixel, {}, {}, 0});
+      Segments.push_back({cr[k].pixel, 0});
       const uint32_t seg = uint32_t(Segments.size() - 1);
       uint32_t f = addRay(seg, cr[k], 1);
       uint32_t b = addRay(seg, cr[k + 1], -1);
@@ -556,9 +614,7 @@ void StreamingRayCaster::finishRay(uint32_t r) {
   if (ray.done) return;
   ray.done = true;
   --RaysInFlight;
-  Segment& seg = Segments[ray.segment];
-  (ray.dir > 0 ? seg.front : seg.back) = ray.acc;
-  --seg.open;
+  --Segments[ray.segment].open;
   if (!FirstDone) {
     FirstDone = true;
     C.firstPartialSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - Start).count();
@@ -618,18 +674,10 @@ void StreamingRayCaster::advance(uint32_t r, uint32_t tid) {
   const double s0 = Scalar.cellData ? t.s[0] : ray.s; // cell scalars: the tetrahedron's own value
   if (ray.dir > 0) {
     tx = std::max(tx, ray.t);
-    if (!t.transparent) {
-      Rgba acc = ray.colour();
-      acc.over(clipped(s0, sx, ray.t, tx, pixel));
-      ray.keep(acc);
-    }
+    if (!t.transparent) deliver(r, pixel, 1, s0, sx, ray.t, tx);
   } else {
     tx = std::min(tx, ray.t);
-    if (!t.transparent) {
-      Rgba acc = ray.colour();
-      acc.under(clipped(sx, s0, tx, ray.t, pixel));
-      ray.keep(acc);
-    }
+    if (!t.transparent) deliver(r, pixel, -1, sx, s0, tx, ray.t);
   }
   ray.t = tx;
   ray.s = sx;
@@ -647,14 +695,37 @@ void StreamingRayCaster::meet(uint32_t fr, uint32_t br, uint32_t tid) {
   SubRay& f = Rays[fr];
   SubRay& b = Rays[br];
   const double sf = Scalar.cellData ? Tets[tid].s[0] : f.s, sb = Scalar.cellData ? Tets[tid].s[0] : b.s;
-  if (b.t > f.t && !Tets[tid].transparent) {
-    Rgba acc = f.colour();
-    acc.over(clipped(sf, sb, f.t, b.t, uint32_t(f.j) * uint32_t(Cam.width) + f.i));
-    f.keep(acc);
-  }
+  if (b.t > f.t && !Tets[tid].transparent)
+    deliver(fr, uint32_t(f.j) * uint32_t(Cam.width) + f.i, 1, sf, sb, f.t, b.t);
   ++C.pieces;
   finishRay(fr);
   finishRay(br);
+}
+
+/// A piece of subsegment `ray`, front to back from (s0, t0) to (s1, t1): integrated here, or
+/// queued for the integrating thread.
+void StreamingRayCaster::deliver(uint32_t ray, uint32_t pixel, int dir, double s0, double s1, double t0, double t1) {
+  const PieceRecord p{ray, pixel, dir, s0, s1, t0, t1};
+  if (!Integrator) {
+    composite(p);
+    return;
+  }
+  Integrator->Filling.push_back(p);
+  if (Integrator->Filling.size() == PieceIntegrator::kBatch) Integrator->handOver();
+}
+
+void StreamingRayCaster::composite(const PieceRecord& p) {
+  Rgba acc = Acc[p.ray].get();
+  const Rgba piece = clipped(p.s0, p.s1, p.t0, p.t1, p.pixel);
+  if (p.dir > 0) acc.over(piece);
+  else acc.under(piece);
+  Acc[p.ray].set(acc);
+}
+
+void StreamingRayCaster::integrateBatches() {
+  std::vector<PieceRecord> batch;
+  while (Integrator->take(batch))
+    for (const PieceRecord& p : batch) composite(p);
 }
 
 void StreamingRayCaster::attach(uint32_t r, uint32_t fid) {
@@ -753,8 +824,8 @@ void StreamingRayCaster::compose(Image& image) const {
   for (uint32_t p = 0; p + 1 < PixelSegments.size(); ++p) {
     Rgba px;
     for (uint32_t s = PixelSegments[p]; s < PixelSegments[p + 1]; ++s) {
-      Rgba seg = Segments[s].front.get();
-      seg.over(Segments[s].back.get());
+      Rgba seg = Acc[2 * size_t(s)].get();
+      seg.over(Acc[2 * size_t(s) + 1].get());
       px.over(seg);
     }
     float* o = &image.rgba[size_t(p) * 4];
@@ -763,7 +834,9 @@ void StreamingRayCaster::compose(Image& image) const {
 }
 
 void StreamingRayCaster::sample() {
-  uint64_t bytes = Rays.capacity() * sizeof(SubRay) + Segments.capacity() * sizeof(Segment) +
+  const uint64_t queued = Integrator ? PieceIntegrator::kBatch * (PieceIntegrator::kMaxBatches + 2) * sizeof(PieceRecord) : 0;
+  uint64_t bytes = Rays.capacity() * sizeof(SubRay) + Acc.capacity() * sizeof(Rgba4f) + queued +
+                   Segments.capacity() * sizeof(Segment) +
                    Faces.capacity() * sizeof(LiveFace) + Tets.capacity() * sizeof(LiveTet) +
                    TokenFace.capacity() * sizeof(uint32_t) + PairingBytes.load() + StreamBytes.load();
   C.peakBytes = std::max(C.peakBytes, bytes);
@@ -784,9 +857,18 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
     if (Opt.depthLimit.size() == npix) Limit[p] = std::min(Limit[p], Opt.depthLimit[p]);
   }
   projectBoundary();
-  if (Opt.threads >= 2) runPipelined();
-  else runSerial();
-  if (!Stream.status()) return Stream.status();
+  Acc.assign(Rays.size(), Rgba4f{});
+  if (Opt.threads >= 2) {
+    // One thread decodes, one casts, one integrates: decoding and integrating together cost
+    // about what casting does, so between them they take what the second core gives.
+    Integrator.reset(new PieceIntegrator);
+    Integrator->Filling.reserve(PieceIntegrator::kBatch);
+    Integrator->Worker = std::thread([this] { integrateBatches(); });
+    runPipelined();
+  } else {
+    runSerial();
+  }
+  if (!Stream.status()) return Stream.status(); // the destructor stops the integrating thread
   StreamBytes = std::max(StreamBytes.load(), Stream.peakWorkingSetBytes());
   sample();
   forceRemaining();
@@ -796,6 +878,7 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
         ++Dropped;
         finishRay(r);
       }
+  if (Integrator) Integrator->finish(); // every piece composited before the image is
   compose(image);
   C.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - Start).count();
   counters = C;

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <unordered_map>
 #include <vector>
 
@@ -15,13 +16,8 @@ namespace gatun {
 
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 
-/// A subsegment: one end of a segment (a stretch of a ray inside the mesh) walking towards the
-/// other end, front to back (dir +1) or back to front (dir -1). One cache line: rays are visited
-/// in decode order, i.e. all over the array, so each step costs a cache miss per line it spans.
-/// For that the pixel's ray is recomputed at each step (lineOf, the same bits every time) rather
-/// than stored, and the colour so far is kept in float (its rounding, ~1e-7 per piece, stays far
-/// below an 8-bit level; the pieces themselves are integrated in double).
-/// Premultiplied RGBA kept in float between pieces (see SubRay).
+/// Premultiplied RGBA kept in float between pieces: its rounding, ~1e-7 per piece, stays far
+/// below an 8-bit level (the pieces themselves are integrated in double).
 struct Rgba4f {
   float c[4] = {0, 0, 0, 0};
   Rgba get() const { return Rgba{c[0], c[1], c[2], c[3]}; }
@@ -30,6 +26,12 @@ struct Rgba4f {
   }
 };
 
+/// A subsegment: one end of a segment (a stretch of a ray inside the mesh) walking towards the
+/// other end, front to back (dir +1) or back to front (dir -1). One cache line: rays are visited
+/// in decode order, i.e. all over the array, so each step costs a cache miss per line it spans.
+/// For that the pixel's ray is recomputed at each step (lineOf, the same bits every time) rather
+/// than stored, and its colour lives apart (StreamingRayCaster::Acc, written by whichever thread
+/// integrates). Subsegments come in pairs: the front one of segment s is 2s, the back one 2s + 1.
 struct alignas(64) SubRay {
   uint32_t segment;
   uint32_t partner = kNone; // the other subsegment of the segment, if any
@@ -38,19 +40,27 @@ struct alignas(64) SubRay {
   uint32_t face = kNone;    // face it is attached to
   uint16_t i = 0, j = 0;    // its pixel
   double t = 0, s = 0;      // position along the ray and scalar there
-  Rgba4f acc;               // front: composited front to back; back: back to front ("under")
   int8_t dir = 1;
   bool done = false;
-  Rgba colour() const { return acc.get(); }
-  void keep(const Rgba& c) { acc.set(c); }
 };
 static_assert(sizeof(SubRay) == 64, "a subsegment should fill one cache line");
 
 struct Segment {
   uint32_t pixel;
-  Rgba4f front, back; // what each subsegment composited (float: as the subsegments keep it)
-  uint8_t open = 0;   // subsegments still walking
+  uint8_t open = 0; // subsegments still walking
 };
+
+/// One ray piece to integrate and composite into subsegment `ray`'s colour: over it (front
+/// subsegments, dir > 0) or under it (back ones), scalar s0 at t0 to s1 at t1.
+struct PieceRecord {
+  uint32_t ray, pixel;
+  int32_t dir;
+  double s0, s1, t0, t1;
+};
+
+/// Integration off the casting thread: the caster hands pieces over in batches, in the order it
+/// walks them, so each subsegment's pieces are composited in order by the one integrating thread.
+class PieceIntegrator;
 
 /// A face seen by at least one decoded tetrahedron, alive while some side still needs it.
 struct LiveFace {
@@ -128,6 +138,7 @@ class StreamingRayCaster {
 public:
   StreamingRayCaster(TetStream& stream, const ScalarSelection& scalar, const Camera& camera,
                      const TransferFunction& tf, const RenderOptions& options);
+  ~StreamingRayCaster();
   Status run(Image& image, RenderCounters& counters);
 
 private:
@@ -165,6 +176,9 @@ private:
   void freeFace(uint32_t face);
   uint32_t newFace(const uint32_t v[3], bool boundary);
   Rgba integrate(double s0, double s1, double t0, double t1) const;
+  void deliver(uint32_t ray, uint32_t pixel, int dir, double s0, double s1, double t0, double t1);
+  void composite(const PieceRecord& p);
+  void integrateBatches();
   Rgba clipped(double s0, double s1, double t0, double t1, uint32_t pixel) const;
   bool screenBox(const double (*p)[3], int n, double& xmin, double& xmax, double& ymin, double& ymax) const;
   // camera basis for lineOf()
@@ -181,6 +195,8 @@ private:
   Ray Base00;
 
   std::vector<SubRay> Rays;
+  std::vector<Rgba4f> Acc; // per subsegment: front: composited front to back; back: "under"
+  std::unique_ptr<PieceIntegrator> Integrator; // null: pieces are integrated where they are walked
   std::vector<Segment> Segments;
   std::vector<uint32_t> PixelSegments; // per pixel: first segment index; segments contiguous
   std::vector<float> Limit;            // per pixel ray length (far plane or opaque depth)
