@@ -69,6 +69,9 @@ struct ScalarSelection {
 struct RenderOptions {
   Integrator integrator = Integrator::Exact;
   double sampleDistance = 0; // Sampled: world units (0 = unitDistance / 4)
+  /// 1: everything on the calling thread. 2 or more: one thread decodes (and classifies each
+  /// tetrahedron), the calling thread casts, a third integrates the pieces; decoding and
+  /// integrating together cost about what casting does, so two cores are kept busy.
   int threads = 2;
   /// Per-pixel limit (world distance along the ray from its origin) from opaque geometry
   /// already drawn; empty = none. Row-major, width x height.
