@@ -3,7 +3,7 @@
 //
 //   gatun_render_benchmark [--combustor DIR] [--mesh NAME]... [--sizes 128,256,512,1024]
 //                          [--configs vtk,mapper,stream] [--samples N] [--temp DIR]
-//                          [--vtk-limit SECONDS] [--chart OUT.png] [--chart-mesh NAME]
+//                          [--vtk-limit SECONDS] [--repeat N] [--chart OUT.png] [--chart-mesh NAME]
 //                          [--chart-size N] [--quick] [--check] [--save-images PREFIX]
 //
 // Meshes: the NASA combustor (215,040 tetrahedra; default directory set at configure time) and
@@ -19,7 +19,8 @@
 //                 encodes the grid in memory on the first frame and re-streams it later);
 //   (iii) stream  vtkGatunStreamingRayCaster streaming the .gtn file (no grid at all).
 // Per configuration: the first frame (wall time from nothing to the image on screen, reading and
-// decoding included), a steady second frame (same view), the first partial image (the first
+// decoding included), steady frames of the same view (best of --repeat, default 3), the first
+// partial image (the first
 // progress callback after the first ray was finished; (i) has none before its first frame), the
 // child's VmHWM beside a baseline child that renders an empty window of the same size, and the
 // engine's counters. Error: the window's 8-bit pixels (black background, so premultiplied RGB)
@@ -132,7 +133,7 @@ struct Job
 {
   std::string Mode = "stream"; // baseline, vtk, mapper, stream
   std::string Gtn, Array, Samples, Integrator = "default", Save;
-  int Size = 128;
+  int Size = 128, Repeat = 3;
   double Position[3] = { 0, 0, 1 }, Focal[3] = { 0, 0, 0 }, Up[3] = { 0, 1, 0 };
   double ViewAngle = 30, Near = 0.1, Far = 10;
   double Range[2] = { 0, 1 }, UnitDistance = 1;
@@ -141,7 +142,7 @@ struct Job
   {
     auto v3 = [](const double* v) { return Fmt(v[0], 17) + "," + Fmt(v[1], 17) + "," + Fmt(v[2], 17); };
     return { "mode=" + Mode, "gtn=" + Gtn, "array=" + Array, "samples=" + Samples,
-      "integrator=" + Integrator, "save=" + Save, "size=" + std::to_string(Size), "position=" + v3(Position),
+      "integrator=" + Integrator, "save=" + Save, "size=" + std::to_string(Size), "repeat=" + std::to_string(Repeat), "position=" + v3(Position),
       "focal=" + v3(Focal), "up=" + v3(Up), "angle=" + Fmt(ViewAngle, 17),
       "clip=" + Fmt(Near, 17) + "," + Fmt(Far, 17),
       "range=" + Fmt(Range[0], 17) + "," + Fmt(Range[1], 17), "unit=" + Fmt(UnitDistance, 17) };
@@ -173,6 +174,7 @@ struct Job
     else if (k == "integrator") Integrator = v;
     else if (k == "save") Save = v;
     else if (k == "size") Size = std::atoi(v.c_str());
+    else if (k == "repeat") Repeat = std::atoi(v.c_str());
     else if (k == "position") nums(Position, 3);
     else if (k == "focal") nums(Focal, 3);
     else if (k == "up") nums(Up, 3);
@@ -469,9 +471,14 @@ int Child(const Job& job)
     PrintCounters(ours);
     std::cout.rdbuf(old);
   }
-  const auto t1 = Clock::now();
-  window->Render();
-  const double second = Since(t1);
+  // Steady frames: the best of job.Repeat (the machine is shared; the best is the least disturbed).
+  double second = 1e300;
+  for (int k = 0; k < std::max(1, job.Repeat); ++k)
+  {
+    const auto t1 = Clock::now();
+    window->Render();
+    second = std::min(second, Since(t1));
+  }
   WriteSamples(job, image);
   if (!job.Save.empty())
   {
@@ -902,7 +909,7 @@ struct Settings
   std::vector<std::string> Meshes;
   std::vector<int> Sizes = { 128, 256, 512, 1024 };
   std::vector<std::string> Configs = { "vtk", "mapper", "stream" };
-  int Samples = 2500, ChartSize = 256;
+  int Samples = 2500, ChartSize = 256, Repeat = 3;
   double VtkLimit = 60; // seconds per VTK frame beyond which larger sizes are skipped
   bool Check = false;   // the smoke run: fail on insane figures
   std::string Save;     // prefix for PNGs of every configuration's first frame (debugging)
@@ -956,6 +963,7 @@ std::vector<Row> BenchmarkSubject(const Settings& set, const Subject& s, std::ma
   for (int size : set.Sizes)
   {
     Job job = ViewOf(s, size);
+    job.Repeat = set.Repeat;
     job.Save = set.Save.empty() ? "" : set.Save + "_" + s.Name;
     const std::vector<uint32_t> samples = SamplePixels(size, set.Samples);
     job.Samples = SampleFile(set, samples);
@@ -1308,6 +1316,8 @@ bool ParseArgs(int argc, char* argv[], Settings& set, bool& quick)
       set.Samples = std::max(1, std::atoi(argv[++i]));
     else if (a == "--temp" && more)
       set.Temp = argv[++i];
+    else if (a == "--repeat" && more)
+      set.Repeat = std::max(1, std::atoi(argv[++i]));
     else if (a == "--vtk-limit" && more)
       set.VtkLimit = std::atof(argv[++i]);
     else if (a == "--chart" && more)
@@ -1380,6 +1390,7 @@ int main(int argc, char* argv[])
   if (quick)
   {
     set.Sizes = { 128 };
+    set.Repeat = 1;
     if (set.Meshes.empty())
       set.Meshes = { "curv_small_f32" };
   }
@@ -1410,7 +1421,9 @@ int main(int argc, char* argv[])
       problems += !r.Skipped && !r.R.Ok ? 1 : 0;
     results.emplace_back(std::move(s), std::move(rows));
   }
-  std::cout << "\nRendering benchmark (one child process per cell; times are wall clock, one run; "
+  std::cout << "\nRendering benchmark (one child process per cell; wall-clock times: frame 1 "
+               "once, steady the best of "
+            << set.Repeat << "; "
                "peak MiB: VmHWM minus a child rendering an empty window of the same size";
   for (const auto& b : baselines)
     std::cout << ", " << b.first << "^2 " << Fmt(b.second, 0) << " MiB";
@@ -1420,12 +1433,15 @@ int main(int argc, char* argv[])
     PrintSubject(*r.first, r.second, baselines);
     problems += set.Check ? SanityProblems(*r.first, r.second, baselines) : 0;
   }
-  std::cout << "\nframe1: from nothing to the first image (read + decode for (i), (ii); (ii) also "
-               "encodes the grid in memory); steady: a second frame of the same view; partial: "
-               "first progress callback after a finished ray ((i): its first frame); err: 8-bit "
-               "window vs the reference rounded to 8 bits, levels of 1/255, over covered sample "
-               "pixels; live/skipped/freed/transp: % of all tetrahedra (peak alive at once; no ray through them; of those, freed right after their classification; zero opacity over their scalar range, passed without integrating); vs (i): (i)'s time / ours, "
-               "(i)'s first frame / our first partial, our peak / (i)'s peak.\n";
+  std::cout << "\nframe1: from nothing to the first image (read + decode for (i), (ii); (ii) "
+               "also encodes the grid in memory); steady: later frames of the same view (best of "
+               "--repeat); partial: first progress callback after a finished ray ((i): its first "
+               "frame); err: 8-bit window vs the reference rounded to 8 bits, levels of 1/255, "
+               "over covered sample pixels; live/skipped/freed/transp: % of all tetrahedra (peak "
+               "alive at once; no ray through them; of those, freed right after their "
+               "classification; zero opacity over their scalar range, passed without "
+               "integrating); vs (i): (i)'s time / ours, (i)'s first frame / our first partial, "
+               "our peak / (i)'s peak.\n";
   if (!set.Chart.empty())
   {
     for (auto& r : results)
