@@ -1181,7 +1181,7 @@ void PrintChart(const std::vector<ChartPoint>& points, const Subject& s, int siz
 
 #ifdef GATUN_HAVE_OPENIMAGEIO
 /// Log-log chart: x = RMS error (levels of 1/255; below 1e-4 drawn at 1e-4), y = seconds per
-/// frame, ticks at 1, 2 and 5 of each decade.
+/// frame, ticks at 1, 2 and 5 of each decade (more when the times span less than one).
 bool WriteChart(const std::vector<ChartPoint>& points, const std::string& title, const std::string& path)
 {
   constexpr int W = 900, H = 640, L = 90, R = 200, T = 70, B = 70;
@@ -1212,9 +1212,12 @@ bool WriteChart(const std::vector<ChartPoint>& points, const std::string& title,
     OIIO::ImageBufAlgo::render_line(buf, X(std::pow(10, d)), T, X(std::pow(10, d)), H - B, grey);
     text(X(std::pow(10, d)) - 18, H - B + 22, (d == ex0 ? "<=1e" : "1e") + std::to_string(int(d)));
   }
+  // Less than a decade of times (the usual case): finer ticks, so that some are drawn.
+  const std::vector<double> marks = ey1 - ey0 < 1 ? std::vector<double>{ 1, 1.2, 1.5, 2, 3, 5, 7 }
+                                                  : std::vector<double>{ 1, 2, 5 };
   for (int d = int(std::floor(ey0)); d <= int(std::ceil(ey1)); ++d)
   {
-    for (double m : { 1.0, 2.0, 5.0 })
+    for (double m : marks)
     {
       const double v = m * std::pow(10.0, d);
       if (std::log10(v) < ey0 || std::log10(v) > ey1)
