@@ -475,7 +475,8 @@ double* vtkGatunStreamingRayCaster::GetBounds()
 void vtkGatunStreamingRayCaster::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   this->LastRenderSucceeded = 0;
-  this->TetsDecoded = this->TetsTouched = this->TetsSkipped = this->TetsForced = this->TetsTransparent = 0;
+  this->TetsDecoded = this->TetsTouched = this->TetsSkipped = this->TetsForced = 0;
+  this->TetsTransparent = 0;
   this->TetsFreedAtOnce = 0;
   this->PeakLiveTets = this->PeakLiveFaces = this->PeakRaysInFlight = this->PeakBytes = 0;
   this->RaysDropped = 0;

@@ -8,9 +8,10 @@
 //
 // Meshes: the NASA combustor (215,040 tetrahedra; default directory set at configure time) and
 // curv_large_f32 (1,080,000 tetrahedra, generated). --quick: curv_small_f32 at 128^2 only (the
-// ctest smoke run, with --check: fail unless every figure is there and sane). Each mesh is written once as a .gtn holding only the rendered point scalar,
-// so all three paths read the same bytes. Configurations, each in a fresh child process
-// (posix_spawn + exec of this program) so that its peak resident set (VmHWM) is its own:
+// ctest smoke run, with --check: fail unless every figure is there and sane). Each mesh is written
+// once as a .gtn holding only the rendered point scalar, so all three paths read the same bytes.
+// Configurations, each in a fresh child process (posix_spawn + exec of this program) so that its
+// peak resident set (VmHWM) is its own:
 //   (i)   vtk     vtkGatunReader decodes the whole file, then VTK's
 //                 vtkUnstructuredGridVolumeRayCastMapper (Bunyk) with 2 threads and the
 //                 integrator VTK picks itself (printed; vtkUnstructuredGridPreIntegration for
@@ -80,8 +81,8 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <spawn.h>
+#include <sstream>
 #include <string>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -140,11 +141,12 @@ struct Job
 
   std::vector<std::string> Words() const
   {
-    auto v3 = [](const double* v) { return Fmt(v[0], 17) + "," + Fmt(v[1], 17) + "," + Fmt(v[2], 17); };
+    auto v3 = [](const double* v)
+    { return Fmt(v[0], 17) + "," + Fmt(v[1], 17) + "," + Fmt(v[2], 17); };
     return { "mode=" + Mode, "gtn=" + Gtn, "array=" + Array, "samples=" + Samples,
-      "integrator=" + Integrator, "save=" + Save, "size=" + std::to_string(Size), "repeat=" + std::to_string(Repeat), "position=" + v3(Position),
-      "focal=" + v3(Focal), "up=" + v3(Up), "angle=" + Fmt(ViewAngle, 17),
-      "clip=" + Fmt(Near, 17) + "," + Fmt(Far, 17),
+      "integrator=" + Integrator, "save=" + Save, "size=" + std::to_string(Size),
+      "repeat=" + std::to_string(Repeat), "position=" + v3(Position), "focal=" + v3(Focal),
+      "up=" + v3(Up), "angle=" + Fmt(ViewAngle, 17), "clip=" + Fmt(Near, 17) + "," + Fmt(Far, 17),
       "range=" + Fmt(Range[0], 17) + "," + Fmt(Range[1], 17), "unit=" + Fmt(UnitDistance, 17) };
   }
   bool Parse(const std::string& w)
@@ -155,7 +157,8 @@ struct Job
       return false;
     }
     const std::string k = w.substr(0, eq), v = w.substr(eq + 1);
-    auto nums = [&](double* out, int n) {
+    auto nums = [&](double* out, int n)
+    {
       std::istringstream in(v);
       char comma;
       for (int i = 0; i < n; ++i)
@@ -167,22 +170,43 @@ struct Job
         }
       }
     };
-    if (k == "mode") Mode = v;
-    else if (k == "gtn") Gtn = v;
-    else if (k == "array") Array = v;
-    else if (k == "samples") Samples = v;
-    else if (k == "integrator") Integrator = v;
-    else if (k == "save") Save = v;
-    else if (k == "size") Size = std::atoi(v.c_str());
-    else if (k == "repeat") Repeat = std::atoi(v.c_str());
-    else if (k == "position") nums(Position, 3);
-    else if (k == "focal") nums(Focal, 3);
-    else if (k == "up") nums(Up, 3);
-    else if (k == "angle") nums(&ViewAngle, 1);
-    else if (k == "clip") { double c[2]; nums(c, 2); Near = c[0]; Far = c[1]; }
-    else if (k == "range") nums(Range, 2);
-    else if (k == "unit") nums(&UnitDistance, 1);
-    else return false;
+    if (k == "mode")
+      Mode = v;
+    else if (k == "gtn")
+      Gtn = v;
+    else if (k == "array")
+      Array = v;
+    else if (k == "samples")
+      Samples = v;
+    else if (k == "integrator")
+      Integrator = v;
+    else if (k == "save")
+      Save = v;
+    else if (k == "size")
+      Size = std::atoi(v.c_str());
+    else if (k == "repeat")
+      Repeat = std::atoi(v.c_str());
+    else if (k == "position")
+      nums(Position, 3);
+    else if (k == "focal")
+      nums(Focal, 3);
+    else if (k == "up")
+      nums(Up, 3);
+    else if (k == "angle")
+      nums(&ViewAngle, 1);
+    else if (k == "clip")
+    {
+      double c[2];
+      nums(c, 2);
+      Near = c[0];
+      Far = c[1];
+    }
+    else if (k == "range")
+      nums(Range, 2);
+    else if (k == "unit")
+      nums(&UnitDistance, 1);
+    else
+      return false;
     return true;
   }
 };
@@ -278,25 +302,27 @@ public:
 
 struct ChildTimes
 {
-  double Start = -1;              // the mapper's start event, from the frame's start
-  std::vector<double> Progress;   // progress callbacks, from the frame's start
+  double Start = -1;            // the mapper's start event, from the frame's start
+  std::vector<double> Progress; // progress callbacks, from the frame's start
   Clock::time_point T0;
 };
 
 void Observe(vtkObject* mapper, ChildTimes* times, vtkCallbackCommand* command)
 {
   command->SetClientData(times);
-  command->SetCallback([](vtkObject*, unsigned long event, void* cd, void*) {
-    auto* t = static_cast<ChildTimes*>(cd);
-    if (event == vtkCommand::VolumeMapperRenderStartEvent)
+  command->SetCallback(
+    [](vtkObject*, unsigned long event, void* cd, void*)
     {
-      t->Start = Since(t->T0);
-    }
-    else
-    {
-      t->Progress.push_back(Since(t->T0));
-    }
-  });
+      auto* t = static_cast<ChildTimes*>(cd);
+      if (event == vtkCommand::VolumeMapperRenderStartEvent)
+      {
+        t->Start = Since(t->T0);
+      }
+      else
+      {
+        t->Progress.push_back(Since(t->T0));
+      }
+    });
   mapper->AddObserver(vtkCommand::VolumeMapperRenderStartEvent, command);
   mapper->AddObserver(vtkCommand::VolumeMapperRenderProgressEvent, command);
 }
@@ -384,9 +410,10 @@ void PrintCounters(vtkGatunStreamingRayCaster* m)
 {
   std::cout << " decoded=" << m->GetTetsDecoded() << " touched=" << m->GetTetsTouched()
             << " skipped=" << m->GetTetsSkipped() << " freed=" << m->GetTetsFreedAtOnce()
-            << " forced=" << m->GetTetsForced() << " transparent=" << m->GetTetsTransparent() << " live=" << m->GetPeakLiveTets()
-            << " rays=" << m->GetPeakRaysInFlight() << " bytes=" << m->GetPeakBytes()
-            << " dropped=" << m->GetRaysDropped() << " engine_first=" << m->GetFirstPartialSeconds()
+            << " forced=" << m->GetTetsForced() << " transparent=" << m->GetTetsTransparent()
+            << " live=" << m->GetPeakLiveTets() << " rays=" << m->GetPeakRaysInFlight()
+            << " bytes=" << m->GetPeakBytes() << " dropped=" << m->GetRaysDropped()
+            << " engine_first=" << m->GetFirstPartialSeconds()
             << " engine_total=" << m->GetTotalSeconds();
 }
 
@@ -412,7 +439,8 @@ void SaveImage(const std::vector<unsigned char>& rgb, int size, const std::strin
   std::vector<unsigned char> top(rgb.size());
   for (int j = 0; j < size; ++j) // the window's rows start at the bottom
   {
-    std::copy_n(&rgb[size_t(size - 1 - j) * size * 3], size_t(size) * 3, &top[size_t(j) * size * 3]);
+    std::copy_n(
+      &rgb[size_t(size - 1 - j) * size * 3], size_t(size) * 3, &top[size_t(j) * size * 3]);
   }
   OIIO::ImageBuf buf(OIIO::ImageSpec(size, size, 3, OIIO::TypeDesc::UINT8), top.data());
   buf.write(path);
@@ -487,10 +515,10 @@ int Child(const Job& job)
   auto* theirs = dynamic_cast<BenchRayCastMapper*>(mapper.GetPointer());
   std::cout << "read=" << read << " first=" << first << " second=" << second
             << " partial=" << partial << " hwm_kib=" << HighWaterKiB() << " integrator="
-            << (theirs ? theirs->IntegratorInUse()
-                       : (ours->GetIntegrator() == vtkGatunStreamingRayCaster::SAMPLED
-                             ? "gatun-Sampled"
-                             : "gatun-Exact"))
+            << (theirs
+                   ? theirs->IntegratorInUse()
+                   : (ours->GetIntegrator() == vtkGatunStreamingRayCaster::SAMPLED ? "gatun-Sampled"
+                                                                                   : "gatun-Exact"))
             << counters.str() << "\n";
   return 0;
 }
@@ -618,8 +646,8 @@ gatun::Mesh ToMesh(vtkUnstructuredGrid* grid)
 }
 
 /// The grid with only its active point scalars, written as .gtn (original order kept).
-bool Prepare(const std::string& name, vtkUnstructuredGrid* grid, const std::string& temp,
-  Subject& s)
+bool Prepare(
+  const std::string& name, vtkUnstructuredGrid* grid, const std::string& temp, Subject& s)
 {
   vtkDataArray* scalars = grid->GetPointData()->GetScalars();
   if (!scalars || !scalars->GetName())
@@ -740,7 +768,8 @@ std::vector<double> ReferenceAt(
     {
       for (int i = i0; first + i * stride <= std::min(x1, double(job.Size - 1)); ++i)
       {
-        auto it = slot.find(uint32_t(first + j * stride) * uint32_t(job.Size) + uint32_t(first + i * stride));
+        auto it = slot.find(
+          uint32_t(first + j * stride) * uint32_t(job.Size) + uint32_t(first + i * stride));
         if (it != slot.end())
         {
           bins[it->second].push_back(t);
@@ -750,11 +779,13 @@ std::vector<double> ReferenceAt(
   }
   std::vector<double> out(samples.size() * 4, 0.0);
   std::atomic<size_t> next{ 0 };
-  auto worker = [&] {
+  auto worker = [&]
+  {
     for (size_t k = next++; k < samples.size(); k = next++)
     {
       const int i = int(samples[k] % uint32_t(job.Size)), j = int(samples[k] / uint32_t(job.Size));
-      const auto pieces = scene.pieces(gatun::rayForPixel(cam, i, j), bins[k].data(), bins[k].size());
+      const auto pieces =
+        scene.pieces(gatun::rayForPixel(cam, i, j), bins[k].data(), bins[k].size());
       const gatun::testing::RefRgba c = gatun::testing::integratePieces(tf, pieces);
       out[4 * k] = double(c.r);
       out[4 * k + 1] = double(c.g);
@@ -804,8 +835,8 @@ Error Compare8(const std::vector<unsigned char>& rgb, const std::vector<double>&
 }
 
 /// A float engine image against the float reference, in levels of 1/255 (the chart).
-Error CompareFloat(const gatun::Image& image, const std::vector<uint32_t>& samples,
-  const std::vector<double>& ref)
+Error CompareFloat(
+  const gatun::Image& image, const std::vector<uint32_t>& samples, const std::vector<double>& ref)
 {
   Error e;
   double sum = 0;
@@ -862,13 +893,15 @@ std::string Ratio(double ours, double base)
 
 void PrintHeader()
 {
-  std::cout << std::left << std::setw(6) << "size" << std::setw(19) << "configuration"
-            << std::right << std::setw(9) << "frame1 s" << std::setw(9) << "steady s"
-            << std::setw(10) << "partial s" << std::setw(10) << "peak MiB" << std::setw(8)
-            << "B/tet" << std::setw(13) << "err max/RMS" << std::setw(8) << "live %"
-            << std::setw(10) << "skipped %" << std::setw(9) << "freed %" << std::setw(9) << "transp %" << std::setw(10)
-            << "peak rays" << std::setw(11) << "engine MiB" << "  "
-            << "vs (i): steady / 1st / mem" << "\n";
+  std::cout << std::left << std::setw(6) << "size" << std::setw(19) << "configuration" << std::right
+            << std::setw(9) << "frame1 s" << std::setw(9) << "steady s" << std::setw(10)
+            << "partial s" << std::setw(10) << "peak MiB" << std::setw(8) << "B/tet"
+            << std::setw(13) << "err max/RMS" << std::setw(8) << "live %" << std::setw(10)
+            << "skipped %" << std::setw(9) << "freed %" << std::setw(9) << "transp %"
+            << std::setw(10) << "peak rays" << std::setw(11) << "engine MiB"
+            << "  "
+            << "vs (i): steady / 1st / mem"
+            << "\n";
 }
 
 void PrintRow(const Subject& s, const Row& row, const Row* base, double baselineMiB)
@@ -889,7 +922,8 @@ void PrintRow(const Subject& s, const Row& row, const Row* base, double baseline
             << std::setw(10) << Fmt(r.Num("partial"), 3) << std::setw(10) << Fmt(peak, 1)
             << std::setw(8) << Fmt(peak * 1048576.0 / T, 0) << std::setw(13)
             << (Fmt(row.E.Max, 0) + "/" + Fmt(row.E.Rms, 2)) << std::setw(8) << pct("live")
-            << std::setw(10) << pct("skipped") << std::setw(9) << pct("freed") << std::setw(9) << pct("transparent") << std::setw(10)
+            << std::setw(10) << pct("skipped") << std::setw(9) << pct("freed") << std::setw(9)
+            << pct("transparent") << std::setw(10)
             << (ours ? std::to_string((long long)r.Num("rays")) : "-") << std::setw(11)
             << (ours ? Fmt(r.Num("bytes") / 1048576.0, 1) : "-");
   if (base && base != &row && base->R.Ok)
@@ -937,8 +971,8 @@ void PrintTargets(const Subject& s, const std::vector<Row>& rows, double baselin
   }
   const double vPeak = vtk->R.Num("hwm_kib") / 1024.0 - baselineMiB;
   const double sPeak = stream->R.Num("hwm_kib") / 1024.0 - baselineMiB;
-  std::cout << "targets at 512^2 (" << s.Name << "): steady frame >= 2x (i): "
-            << Ratio(stream->R.Num("second"), vtk->R.Num("second"))
+  std::cout << "targets at 512^2 (" << s.Name
+            << "): steady frame >= 2x (i): " << Ratio(stream->R.Num("second"), vtk->R.Num("second"))
             << "; first image sooner than (i)'s read + first frame: "
             << Fmt(stream->R.Num("partial"), 3) << " s vs " << Fmt(vtk->R.Num("first"), 3)
             << " s; peak memory <= 1/3 of (i): " << Fmt(vPeak > 0 ? sPeak / vPeak : 0, 2)
@@ -956,7 +990,8 @@ std::string SampleFile(const Settings& set, const std::vector<uint32_t>& samples
   return path;
 }
 
-std::vector<Row> BenchmarkSubject(const Settings& set, const Subject& s, std::map<int, double>& baselines)
+std::vector<Row> BenchmarkSubject(
+  const Settings& set, const Subject& s, std::map<int, double>& baselines)
 {
   std::vector<Row> rows;
   double vtkFrame = 0;
@@ -1001,7 +1036,7 @@ std::vector<Row> BenchmarkSubject(const Settings& set, const Subject& s, std::ma
       }
       std::cout << "    " << ConfigLabel(config) << ": "
                 << (row.R.Ok ? "frame 1 " + Fmt(row.R.Num("first"), 3) + " s, steady " +
-                      Fmt(row.R.Num("second"), 3) + " s, " + row.R.Values["integrator"]
+                         Fmt(row.R.Num("second"), 3) + " s, " + row.R.Values["integrator"]
                              : row.R.Error)
                 << std::endl;
       rows.push_back(row);
@@ -1012,8 +1047,9 @@ std::vector<Row> BenchmarkSubject(const Settings& set, const Subject& s, std::ma
 
 void PrintSubject(const Subject& s, const std::vector<Row>& rows, std::map<int, double>& baselines)
 {
-  std::cout << "\n" << s.Name << ": " << s.Tets << " tetrahedra, " << s.Points
-            << " points, point scalar '" << s.Array << "'";
+  std::cout << "\n"
+            << s.Name << ": " << s.Tets << " tetrahedra, " << s.Points << " points, point scalar '"
+            << s.Array << "'";
   struct stat st;
   if (::stat(s.Gtn.c_str(), &st) == 0)
   {
@@ -1116,7 +1152,8 @@ std::vector<ChartPoint> ChartPoints(const Settings& set, const Subject& s)
   for (double f : { 2.0, 1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125 })
   {
     ChartPoint p("Sampled", "step " + Fmt(f, f < 0.1 ? 3 : 2) + "u");
-    if (EngineFrame(s, job, gatun::Integrator::Sampled, f * job.UnitDistance, bytes, image, p.Seconds))
+    if (EngineFrame(
+          s, job, gatun::Integrator::Sampled, f * job.UnitDistance, bytes, image, p.Seconds))
     {
       p.E = CompareFloat(image, samples, ref);
       points.push_back(p);
@@ -1146,7 +1183,8 @@ void PrintChart(const std::vector<ChartPoint>& points, const Subject& s, int siz
                "engine: float image, one frame, 2 threads, best of 3; VTK: 8-bit window, steady "
                "frame, 2 threads)\n";
   std::cout << std::left << std::setw(20) << "integrator" << std::right << std::setw(10)
-            << "seconds" << std::setw(12) << "max err" << std::setw(12) << "RMS err" << "\n";
+            << "seconds" << std::setw(12) << "max err" << std::setw(12) << "RMS err"
+            << "\n";
   for (const ChartPoint& p : points)
   {
     std::cout << std::left << std::setw(20) << p.Label << std::right << std::setw(10)
@@ -1182,7 +1220,8 @@ void PrintChart(const std::vector<ChartPoint>& points, const Subject& s, int siz
 #ifdef GATUN_HAVE_OPENIMAGEIO
 /// Log-log chart: x = RMS error (levels of 1/255; below 1e-4 drawn at 1e-4), y = seconds per
 /// frame, ticks at 1, 2 and 5 of each decade (more when the times span less than one).
-bool WriteChart(const std::vector<ChartPoint>& points, const std::string& title, const std::string& path)
+bool WriteChart(
+  const std::vector<ChartPoint>& points, const std::string& title, const std::string& path)
 {
   constexpr int W = 900, H = 640, L = 90, R = 200, T = 70, B = 70;
   constexpr double kFloor = 1e-4;
@@ -1198,23 +1237,21 @@ bool WriteChart(const std::vector<ChartPoint>& points, const std::string& title,
     ey0 = std::min(ey0, std::log10(p.Seconds) - 0.05);
     ey1 = std::max(ey1, std::log10(p.Seconds) + 0.05);
   }
-  auto X = [&](double e) {
-    return L + int((std::log10(std::max(e, kFloor)) - ex0) / (ex1 - ex0) * (W - L - R));
-  };
+  auto X = [&](double e)
+  { return L + int((std::log10(std::max(e, kFloor)) - ex0) / (ex1 - ex0) * (W - L - R)); };
   auto Y = [&](double s) { return H - B - int((std::log10(s) - ey0) / (ey1 - ey0) * (H - T - B)); };
   const std::string font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
   const std::string f = ::access(font.c_str(), R_OK) == 0 ? font : "";
-  auto text = [&](int x, int y, const std::string& s, int size = 15) {
-    OIIO::ImageBufAlgo::render_text(buf, x, y, s, size, f, black);
-  };
+  auto text = [&](int x, int y, const std::string& s, int size = 15)
+  { OIIO::ImageBufAlgo::render_text(buf, x, y, s, size, f, black); };
   for (double d = ex0; d <= ex1 + 1e-9; d += 1)
   {
     OIIO::ImageBufAlgo::render_line(buf, X(std::pow(10, d)), T, X(std::pow(10, d)), H - B, grey);
     text(X(std::pow(10, d)) - 18, H - B + 22, (d == ex0 ? "<=1e" : "1e") + std::to_string(int(d)));
   }
   // Less than a decade of times (the usual case): finer ticks, so that some are drawn.
-  const std::vector<double> marks = ey1 - ey0 < 1 ? std::vector<double>{ 1, 1.2, 1.5, 2, 3, 5, 7 }
-                                                  : std::vector<double>{ 1, 2, 5 };
+  const std::vector<double> marks =
+    ey1 - ey0 < 1 ? std::vector<double>{ 1, 1.2, 1.5, 2, 3, 5, 7 } : std::vector<double>{ 1, 2, 5 };
   for (int d = int(std::floor(ey0)); d <= int(std::ceil(ey1)); ++d)
   {
     for (double m : marks)
@@ -1239,7 +1276,8 @@ bool WriteChart(const std::vector<ChartPoint>& points, const std::string& title,
   int legend = T + 10;
   for (const auto& c : colours)
   {
-    OIIO::ImageBufAlgo::render_box(buf, W - R + 15, legend, W - R + 25, legend + 10, c.second, true);
+    OIIO::ImageBufAlgo::render_box(
+      buf, W - R + 15, legend, W - R + 25, legend + 10, c.second, true);
     text(W - R + 32, legend + 10, c.first);
     legend += 22;
   }
@@ -1257,7 +1295,8 @@ bool WriteChart(const std::vector<ChartPoint>& points, const std::string& title,
 int SanityProblems(const Subject& s, const std::vector<Row>& rows, std::map<int, double>& baselines)
 {
   int problems = 0;
-  auto check = [&](bool ok, const std::string& what) {
+  auto check = [&](bool ok, const std::string& what)
+  {
     if (!ok)
     {
       std::cout << "SANITY: " << s.Name << ": " << what << "\n";
@@ -1272,14 +1311,17 @@ int SanityProblems(const Subject& s, const std::vector<Row>& rows, std::map<int,
     const Result& r = row.R;
     check(r.Ok, where + " ran");
     check(r.Num("first") > 0 && r.Num("second") > 0 && r.Num("partial") > 0 &&
-        r.Num("partial") <= r.Num("first"), where + " times are positive, partial <= frame 1");
+        r.Num("partial") <= r.Num("first"),
+      where + " times are positive, partial <= frame 1");
     check(r.Num("hwm_kib") / 1024.0 > baselines[row.Size], where + " peak above the baseline");
     check(row.E.Covered > 0, where + " the mesh covers sample pixels");
     if (row.Config == "vtk")
       continue;
     check(r.Num("decoded") == double(s.Tets), where + " every tetrahedron decoded");
-    check(r.Num("touched") + r.Num("skipped") == r.Num("decoded"), where + " touched + skipped = decoded");
-    check(r.Num("live") > 0 && r.Num("live") <= double(s.Tets), where + " peak live tetrahedra in (0, all]");
+    check(r.Num("touched") + r.Num("skipped") == r.Num("decoded"),
+      where + " touched + skipped = decoded");
+    check(r.Num("live") > 0 && r.Num("live") <= double(s.Tets),
+      where + " peak live tetrahedra in (0, all]");
     check(r.Num("dropped", -1) == 0, where + " no rays dropped");
     check(row.E.Max <= 1, where + " within 1/255 of the reference");
   }
@@ -1289,7 +1331,8 @@ int SanityProblems(const Subject& s, const std::vector<Row>& rows, std::map<int,
 // ------------------------------------------------------------------ main
 bool ParseArgs(int argc, char* argv[], Settings& set, bool& quick)
 {
-  auto list = [](const std::string& v) {
+  auto list = [](const std::string& v)
+  {
     std::vector<std::string> out;
     std::stringstream in(v);
     std::string item;
@@ -1385,9 +1428,10 @@ int main(int argc, char* argv[])
   bool quick = false;
   if (!ParseArgs(argc, argv, set, quick))
   {
-    std::cerr << "usage: gatun_render_benchmark [--combustor DIR] [--mesh NAME]... [--sizes "
-                 "128,256,512,1024] [--configs vtk,mapper,stream] [--samples N] [--temp DIR] "
-                 "[--vtk-limit S] [--chart OUT.png] [--chart-mesh NAME] [--chart-size N] [--quick]\n";
+    std::cerr
+      << "usage: gatun_render_benchmark [--combustor DIR] [--mesh NAME]... [--sizes "
+         "128,256,512,1024] [--configs vtk,mapper,stream] [--samples N] [--temp DIR] "
+         "[--vtk-limit S] [--chart OUT.png] [--chart-mesh NAME] [--chart-size N] [--quick]\n";
     return 2;
   }
   if (quick)
@@ -1426,7 +1470,8 @@ int main(int argc, char* argv[])
   }
   std::cout << "\nRendering benchmark (one child process per cell; wall-clock times: frame 1 "
                "once, steady the best of "
-            << set.Repeat << "; "
+            << set.Repeat
+            << "; "
                "peak MiB: VmHWM minus a child rendering an empty window of the same size";
   for (const auto& b : baselines)
     std::cout << ", " << b.first << "^2 " << Fmt(b.second, 0) << " MiB";
@@ -1454,8 +1499,10 @@ int main(int argc, char* argv[])
         const std::vector<ChartPoint> points = ChartPoints(set, *r.first);
         PrintChart(points, *r.first, set.ChartSize);
 #ifdef GATUN_HAVE_OPENIMAGEIO
-        const bool ok = WriteChart(points, "Speed vs error: " + r.first->Name + ", " +
-            std::to_string(set.ChartSize) + "^2, 2 threads", set.Chart);
+        const bool ok = WriteChart(points,
+          "Speed vs error: " + r.first->Name + ", " + std::to_string(set.ChartSize) +
+            "^2, 2 threads",
+          set.Chart);
         std::cout << (ok ? "chart written to " : "could not write the chart ") << set.Chart << "\n";
         problems += ok ? 0 : 1;
 #else

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The rendering benchmark (paper's Figures 8-9 and the speed-versus-error chart) under Xvfb.
 #
-#   Testing/Benchmarks/run_render_benchmark.sh BUILD_DIR [OUT_DIR] [-- extra gatun_render_benchmark options]
+#   Testing/Benchmarks/run_render_benchmark.sh BUILD_DIR [OUT_DIR] [-- more options]
+#
+# (more options: passed to gatun_render_benchmark, e.g. -- --sizes 128,512 --repeat 1)
 #
 # Builds nothing: BUILD_DIR must hold bin/gatun_render_benchmark (cmake --build BUILD_DIR
 # --target gatun_render_benchmark). Writes OUT_DIR/render_benchmark.txt (the tables, as printed)
@@ -23,9 +25,13 @@ fi
 [[ $# -gt 0 && "$1" == "--" ]] && shift
 exe="$build/bin/gatun_render_benchmark"
 [[ -x "$exe" ]] || { echo "$exe not built" >&2; exit 2; }
-command -v xvfb-run >/dev/null || { echo "xvfb-run not found (apt-get install xvfb xauth)" >&2; exit 2; }
+if ! command -v xvfb-run >/dev/null; then
+  echo "xvfb-run not found (apt-get install xvfb xauth)" >&2
+  exit 2
+fi
 mkdir -p "$out"
-echo "machine: $(nproc) cores, $(uname -srm), load average $(cut -d' ' -f1-3 /proc/loadavg)" | tee "$out/render_benchmark.txt"
+load=$(cut -d' ' -f1-3 /proc/loadavg)
+echo "machine: $(nproc) cores, $(uname -srm), load average $load" | tee "$out/render_benchmark.txt"
 xvfb-run -a -s "-screen 0 1280x1024x24" "$exe" --temp "$out" \
   --chart "$out/render_speed_vs_error.png" --chart-mesh combustor --chart-size 512 "$@" \
   2>&1 | tee -a "$out/render_benchmark.txt"
