@@ -26,6 +26,12 @@ add_library(gatun_core STATIC
   src/Encoder.cpp
   src/TetStream.cpp
   src/Decoder.cpp
+  src/PieceSplit.cpp
+  src/PieceTable.cpp
+  src/PieceMap.cpp
+  src/PieceEncoder.cpp
+  src/PieceDecoder.cpp
+  src/PieceMerge.cpp
   src/render/Camera.cpp
   src/render/TransferFunction.cpp
   src/render/Optics.cpp

@@ -27,12 +27,13 @@ bool hasMagic(const uint8_t* data, size_t size) {
 // Layout: magic[8] u16 major u16 minor u32 sectionCount u32 flags(0) u32 headerCrc,
 // then sectionCount entries of {u8 kind, u8 method, u16 0, u32 index, u64 offset, u64 size,
 // u32 crc, u32 0}; headerCrc covers the header (with the crc field zero) and the table.
-void writeContainer(const std::vector<Section>& sections, std::vector<uint8_t>& out) {
+void writeContainer(const std::vector<Section>& sections, std::vector<uint8_t>& out, uint16_t major,
+                    uint16_t minor) {
   size_t start = out.size();
   ByteWriter w(out);
   w.bytes(kMagic, sizeof(kMagic));
-  w.u16(kVersionMajor);
-  w.u16(kVersionMinor);
+  w.u16(major);
+  w.u16(minor);
   w.u32(uint32_t(sections.size()));
   w.u32(0);
   w.u32(0); // header CRC, patched below
@@ -54,7 +55,7 @@ void writeContainer(const std::vector<Section>& sections, std::vector<uint8_t>& 
 }
 
 Status parseContainer(const uint8_t* data, size_t size, bool verifyChecksums,
-                      std::vector<SectionView>& sections) {
+                      std::vector<SectionView>& sections, uint16_t* majorOut) {
   if (!hasMagic(data, size)) return {StatusCode::Corrupt, "not a Gatun .gtn file (bad magic bytes)"};
   if (size < kHeaderBytes) return {StatusCode::Truncated, "file ends inside the header"};
   ByteReader r(data + 8, size - 8);
@@ -62,12 +63,16 @@ Status parseContainer(const uint8_t* data, size_t size, bool verifyChecksums,
   uint32_t count = r.u32();
   r.u32();
   uint32_t headerCrc = r.u32();
-  (void)minor;
-  if (major != kVersionMajor) {
+  if (major == kPiecedVersionMajor && !majorOut)
+    return {StatusCode::Unsupported, "a multi-piece .gtn file (version 2): decode it whole or stream it one piece at a time"};
+  if (major != kVersionMajor && major != kPiecedVersionMajor) {
     std::ostringstream m;
-    m << "unsupported .gtn version " << major << "." << minor << " (this build reads " << kVersionMajor << ".x)";
+    m << "unsupported .gtn version " << major << "." << minor << " (this build reads " << kVersionMajor
+      << ".x and " << kPiecedVersionMajor << ".x)";
     return {StatusCode::Unsupported, m.str()};
   }
+  if (majorOut) *majorOut = major;
+  const uint8_t firstKind = major == kVersionMajor ? 1 : 11, lastKind = major == kVersionMajor ? 10 : 13;
   if (count == 0 || count > kMaxSections) return {StatusCode::Corrupt, "implausible section count"};
   uint64_t tableEnd = kHeaderBytes + uint64_t(count) * kSectionEntryBytes;
   if (tableEnd > size) return {StatusCode::Truncated, "file ends inside the section table"};
@@ -87,7 +92,7 @@ Status parseContainer(const uint8_t* data, size_t size, bool verifyChecksums,
     uint64_t off = t.u64(), len = t.u64();
     uint32_t crc = t.u32();
     t.u32();
-    if (kind < 1 || kind > 10 || method > kMaxMethod) return {StatusCode::Corrupt, "unknown section kind or method"};
+    if (kind < firstKind || kind > lastKind || method > kMaxMethod) return {StatusCode::Corrupt, "unknown section kind or method"};
     if (off < tableEnd || off > size || len > size - off) {
       std::ostringstream m;
       m << "section " << i << " lies outside the file (" << (off > size ? "offset" : "size")
@@ -98,6 +103,7 @@ Status parseContainer(const uint8_t* data, size_t size, bool verifyChecksums,
     v.method = Method(method);
     v.data = data + off;
     v.size = size_t(len);
+    v.crc = crc;
     if (verifyChecksums && crc32(v.data, v.size) != crc) {
       std::ostringstream m;
       m << "checksum mismatch in section " << i << " (file is corrupted)";

@@ -2,6 +2,8 @@
 #include "gatun/Decoder.h"
 
 #include "MetaSection.h"
+#include "PiecedFile.h"
+#include "gatun/Pieces.h"
 #include "TetStreamImpl.h"
 
 #include <algorithm>
@@ -87,9 +89,58 @@ Status assemble(TetStream::Impl& s, Mesh& mesh) {
   return Status::ok();
 }
 
+bool listed(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+} // namespace
+
+Status decodeLayout(const uint8_t* data, size_t size, const DecoderOptions& options, Mesh& mesh) {
+  Meta meta;
+  std::vector<SectionView> sections;
+  FileInfo info;
+  Status st = readHeader(data, size, options.verifyChecksums, meta, sections, info);
+  if (!st) return st;
+  mesh = Mesh{};
+  mesh.points = emptyArray(meta.coordinates);
+  const bool all = options.allArrays && options.pointArrays.empty() && options.cellArrays.empty();
+  std::vector<int> points, cells;
+  for (size_t i = 0; i < meta.pointArrays.size(); ++i)
+    if (all || listed(options.pointArrays, meta.pointArrays[i].name)) {
+      points.push_back(int(i));
+      mesh.pointData.arrays.push_back(emptyArray(meta.pointArrays[i]));
+    }
+  for (size_t i = 0; i < meta.cellArrays.size(); ++i)
+    if (all || listed(options.cellArrays, meta.cellArrays[i].name)) {
+      cells.push_back(int(i));
+      mesh.cellData.arrays.push_back(emptyArray(meta.cellArrays[i]));
+    }
+  remapActive(meta.pointActive, points, mesh.pointData.active);
+  remapActive(meta.cellActive, cells, mesh.cellData.active);
+  return Status::ok();
+}
+
+namespace {
+
+Status decodeAllPieces(const uint8_t* data, size_t size, Mesh& mesh, const DecoderOptions& options, DecodeStats* stats) {
+  FileInfo info;
+  Status st = readPiecedInfo(data, size, info);
+  if (!st) return st;
+  std::vector<uint32_t> all(info.pieceCount());
+  for (uint32_t p = 0; p < all.size(); ++p) all[p] = p;
+  st = decodePieces(data, size, all, mesh, options);
+  if (st && stats) {
+    *stats = DecodeStats{};
+    stats->points = mesh.pointCount();
+    stats->tets = mesh.tetCount();
+  }
+  return st;
+}
+
 } // namespace
 
 Status readInfo(const uint8_t* data, size_t size, FileInfo& info) {
+  if (isPiecedFile(data, size)) return readPiecedInfo(data, size, info);
   Meta meta;
   std::vector<SectionView> sections;
   Status s = readHeader(data, size, true, meta, sections, info);
@@ -106,6 +157,7 @@ Status readInfo(const uint8_t* data, size_t size, FileInfo& info) {
 }
 
 Status decode(const uint8_t* data, size_t size, Mesh& mesh, const DecoderOptions& options, DecodeStats* stats) {
+  if (isPiecedFile(data, size)) return decodeAllPieces(data, size, mesh, options, stats);
   StreamConfig cfg;
   cfg.allArrays = options.allArrays && options.pointArrays.empty() && options.cellArrays.empty();
   cfg.pointNames = options.pointArrays;

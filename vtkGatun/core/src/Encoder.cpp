@@ -3,6 +3,8 @@
 // against the traversal order. Mirrors TetStream.cpp (the decoder) step for step.
 #include "gatun/Encoder.h"
 
+#include "EncoderInternal.h"
+
 #include "ApexCoder.h"
 #include "ArrayCodec.h"
 #include "Container.h"
@@ -36,9 +38,11 @@ class EncoderImpl {
 public:
   EncoderImpl(const Mesh& m, const EncoderOptions& o, EncodeStats* s) : M(m), Opt(o), Stats(s) {}
   Status run(std::vector<uint8_t>& out);
+  /// Decode id -> original point: the order in which a decoder returns the points when the
+  /// original order is not kept.
+  std::vector<uint32_t> takeDecodeOrder() { return std::move(OrigOf); }
 
 private:
-  Status validate() const;
   bool progress(double f) const { return !Opt.progress || Opt.progress(f); }
   uint32_t newVertex(uint32_t orig, const Stencil& s);
   Stencil previousStencil() const;
@@ -68,7 +72,9 @@ private:
   uint32_t Flags = 0;
 };
 
-Status EncoderImpl::validate() const {
+} // namespace
+
+Status validateMesh(const Mesh& M) {
   const uint64_t np = M.pointCount();
   if (M.points.components != 3 || M.points.type == ScalarType::String)
     return {StatusCode::InvalidArgument, "points must be a 3-component numeric array"};
@@ -104,6 +110,8 @@ Status EncoderImpl::validate() const {
     if (a.components == 0 || a.components > kMaxComponents) return {StatusCode::Unsupported, "field data array '" + a.name + "' has an unsupported number of components"};
   return s;
 }
+
+namespace {
 
 Stencil EncoderImpl::previousStencil() const {
   Stencil s;
@@ -343,7 +351,7 @@ void EncoderImpl::codeCellOrder(std::vector<uint8_t>& out) {
 }
 
 Status EncoderImpl::run(std::vector<uint8_t>& out) {
-  Status st = validate();
+  Status st = validateMesh(M);
   if (!st) return st;
   const size_t nt = M.tetCount();
   if (!progress(0.0)) return {StatusCode::InvalidArgument, "cancelled"};
@@ -423,10 +431,18 @@ Status EncoderImpl::run(std::vector<uint8_t>& out) {
 
 } // namespace
 
-Status encode(const Mesh& mesh, const EncoderOptions& options, std::vector<uint8_t>& out, EncodeStats* stats) {
+Status encodeSinglePiece(const Mesh& mesh, const EncoderOptions& options, std::vector<uint8_t>& out,
+                         EncodeStats* stats, std::vector<uint32_t>* decodeOrder) {
   if (stats) *stats = EncodeStats{};
   EncoderImpl impl(mesh, options, stats);
-  return impl.run(out);
+  Status st = impl.run(out);
+  if (st && decodeOrder) *decodeOrder = impl.takeDecodeOrder();
+  return st;
+}
+
+Status encode(const Mesh& mesh, const EncoderOptions& options, std::vector<uint8_t>& out, EncodeStats* stats) {
+  if (options.pieces > 1) return encodePieces(mesh, options, out, stats);
+  return encodeSinglePiece(mesh, options, out, stats, nullptr);
 }
 
 } // namespace gatun

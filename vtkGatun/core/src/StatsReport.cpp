@@ -21,6 +21,9 @@ std::string sectionName(SectionKind kind, uint32_t index, const Meta& meta) {
     case SectionKind::PointOrder: return "order:points";
     case SectionKind::CellOrder: return "order:cells";
     case SectionKind::TetVertexOrder: return meta.keepOrder() ? "order:tet-vertices" : "orientation";
+    case SectionKind::PieceTable: return "piece-table";
+    case SectionKind::Piece: return "piece:" + std::to_string(index);
+    case SectionKind::PieceMap: return "piece-map:" + std::to_string(index);
   }
   return "?";
 }

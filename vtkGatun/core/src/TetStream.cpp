@@ -87,6 +87,8 @@ Status TetStream::Impl::locateSections(const std::vector<SectionView>& sections,
         FieldDataSize = s.size;
         continue;
       case SectionKind::Meta: continue;
+      case SectionKind::PieceTable: case SectionKind::Piece: case SectionKind::PieceMap:
+        return {StatusCode::Corrupt, "a piece section in a version-1 stream"}; // parseContainer rejects them first
     }
     if (*slot) return {StatusCode::Corrupt, "duplicate section"};
     *slot = &s;

@@ -3,6 +3,7 @@ add_executable(gatun_core_tests
   TestMeshes.cpp
   CodecRoundTripTest.cpp
   CorruptionTest.cpp
+  PiecesTest.cpp
   OpticsTest.cpp
   ReferenceRenderer.cpp
   RenderMeshes.cpp

@@ -18,6 +18,23 @@ struct ArrayInfo {
   uint32_t components = 1;
 };
 
+/// One piece of a multi-piece (version 2) file: an independently coded version-1 stream.
+struct PieceInfo {
+  uint64_t offset = 0, size = 0; // byte range of its stream in the file
+  uint32_t crc = 0;              // CRC-32 of that range
+  uint64_t points = 0, tets = 0; // points are counted in every piece that uses them
+  double bounds[6] = {0, 0, 0, 0, 0, 0};
+};
+
+/// A node of the bisection that made the pieces, in preorder: the pieces of the node's range
+/// [first, first + count) split into the first `leftPieces` (centroids below `plane` along
+/// `axis`) and the rest. The planes give the pieces a visibility order.
+struct PieceSplit {
+  uint8_t axis = 0;
+  uint32_t leftPieces = 0;
+  double plane = 0;
+};
+
 struct FileInfo {
   uint16_t versionMajor = 0, versionMinor = 0;
   uint64_t points = 0, tets = 0, boundaryFaces = 0;
@@ -27,6 +44,10 @@ struct FileInfo {
   std::vector<ArrayInfo> pointArrays, cellArrays, fieldArrays;
   std::vector<SectionSize> sections; // every section with its size and method
   uint64_t fileBytes = 0;
+  /// Version 2: the pieces and the bisection tree (empty for a version-1 file, which is one piece).
+  std::vector<PieceInfo> pieces;
+  std::vector<PieceSplit> splits;
+  uint32_t pieceCount() const { return pieces.empty() ? 1u : uint32_t(pieces.size()); }
 };
 
 /// Read and validate the header, section table, checksums and metadata.
@@ -39,6 +60,8 @@ struct DecoderOptions {
   ProgressCallback progress;
   /// Off only for fuzzing: lets mutated inputs reach the section decoders.
   bool verifyChecksums = true;
+  /// Threads for decoding the pieces of a multi-piece file at once (0: all cores).
+  unsigned threads = 0;
 };
 
 /// Decode a complete .gtn byte stream into `mesh` (replacing its contents).

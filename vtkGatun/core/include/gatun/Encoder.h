@@ -19,6 +19,12 @@ struct EncoderOptions {
   bool keepOriginalOrder = true;
   /// Also try byte-shuffled zstd / lzma on every array and keep the smallest per array.
   bool tryGenericCompressors = true;
+  /// Split the mesh into this many spatially compact pieces (recursive bisection of tetrahedron
+  /// centroids), each coded independently, in a version-2 file (FORMAT.md §11). 1: one
+  /// version-1 stream, as before. More pieces than tetrahedra are not made.
+  uint32_t pieces = 1;
+  /// Threads for coding pieces at once (0: all cores). One piece is always one thread.
+  unsigned threads = 0;
   ProgressCallback progress;
 };
 

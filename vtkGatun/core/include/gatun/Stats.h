@@ -28,6 +28,11 @@ struct EncodeStats {
   uint64_t orderBytes = 0;        // original point/cell/vertex order (keepOriginalOrder)
   uint64_t otherBytes = 0;        // header, section table, metadata, field data
   uint64_t totalBytes = 0;
+  /// Multi-piece files: pieces made, the piece maps (global point/cell ids), and the points
+  /// stored more than once (once per piece that uses them) with their bytes in the fields above.
+  uint32_t pieces = 1;
+  uint64_t pieceMapBytes = 0;
+  uint64_t repeatedPoints = 0;
   std::array<uint64_t, kCommandKinds> commands{};
   /// FACE{order} histogram: orders 0, 1, 2 and >2 (the paper's Table 3).
   std::array<uint64_t, 4> faceOrders{};

@@ -1,0 +1,26 @@
+// A parsed version-2 file (private: the piece reader and the merge share it).
+#pragma once
+#include "Container.h"
+#include "PieceTable.h"
+#include "gatun/Decoder.h"
+
+#include <vector>
+
+namespace gatun {
+
+struct PiecedFile {
+  uint16_t major = 0; // 1: a plain file (nothing below is filled), 2: multi-piece
+  PieceTable table;
+  std::vector<SectionView> pieces, maps;
+};
+
+/// Parses a version-1 or version-2 container; for version 2 also the piece table.
+Status openPiecedFile(const uint8_t* data, size_t size, bool verifyChecksums, PiecedFile& file);
+bool isPiecedFile(const uint8_t* data, size_t size);
+/// A mesh with no points and no cells but the arrays (the selected ones) of a version-1
+/// stream: what a process that gets no piece outputs, so every process has the same arrays.
+Status decodeLayout(const uint8_t* data, size_t size, const DecoderOptions& options, Mesh& mesh);
+/// readInfo() of a version-2 file.
+Status readPiecedInfo(const uint8_t* data, size_t size, FileInfo& info);
+
+} // namespace gatun
