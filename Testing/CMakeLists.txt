@@ -202,6 +202,20 @@ gatun_add_test(gatun.cli.curv_small_f32.exodus
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_exodus.sh" ${_gatun_cli} ${_gatun_check}
     "${GATUN_TEST_DATA}/curv_small_f32.vtu" "${GATUN_TEST_TEMP}/cli-exodus"
   LABELS "cli" FIXTURES gatun_meshes)
+# Multi-piece files (format 2.0) through the CLI, the meshes with the awkward cases (unused points,
+# non-manifold edges, several components, repeated vertices) and the combustor.
+foreach(_mesh curv_medium_f32 tetgen_cavity edge_unused_points edge_nonmanifold_edge edge_components
+        edge_repeated_vertex edge_single_tet edge_arrays)
+  gatun_add_test(gatun.cli.${_mesh}.pieces
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_roundtrip.sh" ${_gatun_cli} ${_gatun_check}
+      "${GATUN_TEST_DATA}/${_mesh}.vtu" "${GATUN_TEST_TEMP}/cli-pieces" --pieces 5
+    LABELS "cli;pieces" FIXTURES gatun_meshes)
+endforeach()
+gatun_add_test(gatun.cli.combustor.pieces
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_roundtrip.sh" ${_gatun_cli} ${_gatun_check}
+    "${GATUN_TEST_TEMP}/cli-combustor-pieces/combustor.vtu" "${GATUN_TEST_TEMP}/cli-combustor-pieces"
+    --pieces 8 --combustor $<TARGET_FILE:gatunLoadCombustor> "${GATUN_COMBUSTOR_DIR}"
+  LABELS "cli;combustor;pieces")
 gatun_add_test(gatun.cli.combustor
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_roundtrip.sh" ${_gatun_cli} ${_gatun_check}
     "${GATUN_TEST_TEMP}/cli-combustor/combustor.vtu" "${GATUN_TEST_TEMP}/cli-combustor"

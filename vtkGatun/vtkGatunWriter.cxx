@@ -111,6 +111,7 @@ bool vtkGatunWriter::EncodeToFile(vtkUnstructuredGrid* grid)
   gatun::EncoderOptions options;
   options.keepOriginalOrder = this->KeepOriginalOrder;
   options.tryGenericCompressors = this->TryGenericCompressors;
+  options.pieces = uint32_t(this->NumberOfPieces);
   options.progress = [this](double fraction) {
     this->UpdateProgress(fraction);
     return !this->GetAbortExecute();
@@ -153,6 +154,7 @@ void vtkGatunWriter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "KeepOriginalOrder: " << (this->KeepOriginalOrder ? "On" : "Off") << "\n";
   os << indent << "TetrahedralizeOnWrite: " << (this->TetrahedralizeOnWrite ? "On" : "Off")
      << "\n";
+  os << indent << "NumberOfPieces: " << this->NumberOfPieces << "\n";
   os << indent << "TryGenericCompressors: " << (this->TryGenericCompressors ? "On" : "Off")
      << "\n";
 }

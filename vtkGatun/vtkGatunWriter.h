@@ -78,6 +78,18 @@ public:
 
   ///@{
   /**
+   * Split the mesh into this many spatially compact pieces (recursive bisection of the
+   * tetrahedron centroids), each coded independently (default 1: one piece, a version-1
+   * file). Pieces let vtkGatunReader decode on all cores at once and give each process of a
+   * parallel ParaView its own share; they cost a little size (points on the cuts are stored by
+   * every piece that uses them). At most 32768, and never more than the tetrahedra.
+   */
+  vtkSetClampMacro(NumberOfPieces, int, 1, 32768);
+  vtkGetMacro(NumberOfPieces, int);
+  ///@}
+
+  ///@{
+  /**
    * The input of this writer.
    */
   vtkUnstructuredGrid* GetInput();
@@ -95,6 +107,7 @@ protected:
   bool KeepOriginalOrder = true;
   bool TetrahedralizeOnWrite = false;
   bool TryGenericCompressors = true;
+  int NumberOfPieces = 1;
 
 private:
   vtkGatunWriter(const vtkGatunWriter&) = delete;

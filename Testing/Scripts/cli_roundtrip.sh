@@ -5,16 +5,20 @@
 #   compress --no-order   -> decompress -> order-free comparison with the input
 #   verify IN, verify OUT.gtn -> exit 0
 #
-# usage: cli_roundtrip.sh GATUN MESHCHECK INPUT TEMPDIR [--legacy] [--combustor LOADER DATADIR]
+# usage: cli_roundtrip.sh GATUN MESHCHECK INPUT TEMPDIR [--legacy] [--pieces N]
+#                         [--combustor LOADER DATADIR]
 #   --legacy     convert INPUT to a legacy .vtk first and feed that to the CLI
+#   --pieces N   compress (and verify) in N pieces: format 2.0, info must list the pieces
 #   --combustor  INPUT is produced by LOADER DATADIR INPUT (exit 77 = skipped when data missing)
 set -u
 gatun=$1 check=$2 input=$3 temp=$4
 shift 4
 legacy=0
+pieces=()
 while [ $# -gt 0 ]; do
   case $1 in
     --legacy) legacy=1; shift ;;
+    --pieces) pieces=(--pieces "$2"); shift 2 ;;
     --combustor)
       mkdir -p "$temp"
       "$2" "$3" "$input"; rc=$?
@@ -25,7 +29,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 mkdir -p "$temp"
-name=$(basename "$input"); name=${name%.*}
+name=$(basename "$input"); name=${name%.*}${pieces[1]:+.p${pieces[1]}}
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 run() { # run CMD..., print it, return its exit code
@@ -41,10 +45,14 @@ read -r _ points _ cells _ tets < <("$check" summary "$input") || { echo "FAIL: 
 echo "input: $points points, $cells cells, $tets tetrahedra"
 
 # Order kept: exact.
-run "$gatun" compress "$input" "$temp/$name.gtn" || fail "compress exited $?"
+run "$gatun" compress "$input" "$temp/$name.gtn" "${pieces[@]}" || fail "compress exited $?"
 info=$("$gatun" info "$temp/$name.gtn"); rc=$?
 echo "$info"
 [ $rc -eq 0 ] || fail "info exited $rc"
+if [ ${#pieces[@]} -gt 0 ] && [ "$tets" -ge "${pieces[1]}" ] && [ "${pieces[1]}" -gt 1 ]; then
+  grep -q "^format version:  2.0" <<<"$info" || fail "a file of ${pieces[1]} pieces is not format 2.0"
+  grep -qE "^pieces: +${pieces[1]} " <<<"$info" || fail "info does not list ${pieces[1]} pieces"
+fi
 # info reports the counts (formatted with or without thousands separators)
 for n in "$points" "$tets"; do
   grouped=$(printf "%'d" "$n" 2>/dev/null || echo "$n")
@@ -57,13 +65,13 @@ run "$gatun" decompress "$temp/$name.gtn" "$temp/$name.out.vtu" || fail "decompr
 run "$check" compare "$input" "$temp/$name.out.vtu" || fail "decompressed mesh differs from the input"
 
 # Order not kept: order-free comparison.
-run "$gatun" compress "$input" "$temp/$name.noorder.gtn" --no-order || fail "compress --no-order exited $?"
+run "$gatun" compress "$input" "$temp/$name.noorder.gtn" --no-order "${pieces[@]}" || fail "compress --no-order exited $?"
 run "$gatun" decompress "$temp/$name.noorder.gtn" "$temp/$name.noorder.vtu" || fail "decompress (no-order) exited $?"
 run "$check" compare "$input" "$temp/$name.noorder.vtu" --unordered || fail "decompressed (no-order) mesh differs from the input"
 echo "sizes: order kept $(stat -c %s "$temp/$name.gtn") bytes, no order $(stat -c %s "$temp/$name.noorder.gtn") bytes, input $(stat -c %s "$input") bytes"
 
 # verify, on the mesh file and on the .gtn
-run "$gatun" verify "$input"; rc=$?
+run "$gatun" verify "$input" "${pieces[@]}"; rc=$?
 [ $rc -eq 0 ] || fail "verify $input exited $rc"
 run "$gatun" verify "$temp/$name.gtn"; rc=$?
 [ $rc -eq 0 ] || fail "verify $temp/$name.gtn exited $rc"

@@ -1,9 +1,9 @@
 // gatun: command-line front end of the Gatun codec.
 //
-//   gatun compress IN OUT.gtn [--no-order] [--tetrahedralize]
+//   gatun compress IN OUT.gtn [--no-order] [--tetrahedralize] [--pieces N]
 //   gatun decompress IN.gtn OUT.vtu
-//   gatun info IN [--commands] [--no-order] [--tetrahedralize]
-//   gatun verify IN [--tetrahedralize]
+//   gatun info IN [--commands] [--no-order] [--tetrahedralize] [--pieces N]
+//   gatun verify IN [--tetrahedralize] [--pieces N]
 //   gatun render IN.gtn OUT.png|OUT.exr [options]   (RenderCommand.cxx)
 //
 // Exit status: 0 success (verify: bit-exact), 1 verify found a difference, 2 any error.
@@ -38,6 +38,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -57,21 +58,24 @@ constexpr int ExitError = 2;
 const char* const Usage = R"(gatun: lossless compression of tetrahedral meshes (.gtn)
 
 usage:
-  gatun compress IN OUT.gtn [--no-order] [--tetrahedralize]
+  gatun compress IN OUT.gtn [--no-order] [--tetrahedralize] [--pieces N]
       Compress a mesh (.vtu, .pvtu, legacy .vtk, ExodusII .ex2/.exo/.e, or .gtn).
       --no-order        do not store the original point/cell/vertex order (smaller file;
                         every value stays bit-exact for its point or cell)
       --tetrahedralize  split non-tetrahedral cells first (NOT lossless for those cells)
+      --pieces N        split into N spatially compact pieces coded independently (format
+                        2.0: parallel decode, one share per process); default 1 (format 1.0)
   gatun decompress IN.gtn OUT.vtu
       Write the mesh as a VTK XML unstructured grid (binary, appended).
-  gatun info IN [--commands] [--no-order] [--tetrahedralize]
+  gatun info IN [--commands] [--no-order] [--tetrahedralize] [--pieces N]
       IN.gtn: header, arrays, and the size of every section in bytes and bits per tetrahedron.
       --commands also decodes and re-encodes the mesh in memory to report the command
       histogram and the FACE order table, which the file itself does not hold.
-      IN a mesh file: encode it in memory and report the same figures.
-  gatun verify IN [--tetrahedralize]
+      IN a mesh file: encode it in memory (in N pieces) and report the same figures.
+  gatun verify IN [--tetrahedralize] [--pieces N]
       Round trip IN (a mesh file or a .gtn) through the codec and through VTK in memory and
-      compare bit for bit. Exit 0 if identical, 1 if different, 2 on error.
+      compare bit for bit (with N pieces: through the multi-piece format). Exit 0 if
+      identical, 1 if different, 2 on error.
   gatun render IN.gtn OUT.png|OUT.exr [--size W H] [--azimuth A] [--elevation E]
                [--array NAME] [--integrator exact|sampled] [--step S] [--alpha]
                [--range LO HI] [--unit-distance U] [--threads N]
@@ -413,7 +417,26 @@ struct Arguments
   bool keepOrder = true;
   bool tetrahedralize = false;
   bool commands = false;
+  uint32_t pieces = 1;
 };
+
+// The value after an option that takes one (e.g. --pieces 8); false with a message if absent
+// or not an integer in [lo, hi].
+bool ParseCount(int argc, char* argv[], int& i, uint32_t lo, uint32_t hi, uint32_t& value)
+{
+  const std::string option = argv[i];
+  char* end = nullptr;
+  const long long v = i + 1 < argc ? std::strtoll(argv[i + 1], &end, 10) : -1;
+  if (i + 1 >= argc || *end != '\0' || v < lo || v > hi)
+  {
+    std::cerr << "gatun: " << argv[1] << ": " << option << " needs an integer from " << lo
+              << " to " << hi << "\n";
+    return false;
+  }
+  value = uint32_t(v);
+  ++i;
+  return true;
+}
 
 // Parse the options a command allows; prints the error and returns false on anything else.
 bool ParseArguments(int argc, char* argv[], const std::string& allowed, size_t fileCount,
@@ -427,6 +450,14 @@ bool ParseArguments(int argc, char* argv[], const std::string& allowed, size_t f
     {
       std::cerr << "gatun: " << argv[1] << ": unknown option '" << a << "' (see gatun --help)\n";
       return false;
+    }
+    if (a == "--pieces" && known)
+    {
+      if (!ParseCount(argc, argv, i, 1, 32768, args.pieces))
+      {
+        return false;
+      }
+      continue;
     }
     args.keepOrder = args.keepOrder && a != "--no-order";
     args.tetrahedralize = args.tetrahedralize || a == "--tetrahedralize";
@@ -536,6 +567,38 @@ void PrintArrays(const char* title, const std::vector<gatun::ArrayInfo>& arrays)
   std::cout << "\n";
 }
 
+// Multi-piece files: how many, what the cuts cost in repeated points, and (up to 64) each piece.
+void PrintPieces(const gatun::FileInfo& info)
+{
+  if (info.pieces.empty())
+  {
+    return;
+  }
+  uint64_t stored = 0;
+  for (const gatun::PieceInfo& p : info.pieces)
+  {
+    stored += p.points;
+  }
+  std::cout << "pieces:          " << info.pieces.size() << " (points stored " << stored
+            << " times for " << info.points << ": " << std::fixed << std::setprecision(1)
+            << (info.points ? 100.0 * double(stored - info.points) / double(info.points) : 0.0)
+            << "% repeated on the cuts)\n"
+            << std::defaultfloat;
+  if (info.pieces.size() > 64)
+  {
+    return;
+  }
+  for (size_t i = 0; i < info.pieces.size(); ++i)
+  {
+    const gatun::PieceInfo& p = info.pieces[i];
+    std::cout << "  piece " << std::setw(2) << i << ": " << std::setw(9) << p.tets
+              << " tets " << std::setw(9) << p.points << " points " << std::setw(10) << p.size
+              << " bytes  bounds [" << std::setprecision(6) << p.bounds[0] << ", " << p.bounds[1]
+              << "] x [" << p.bounds[2] << ", " << p.bounds[3] << "] x [" << p.bounds[4] << ", "
+              << p.bounds[5] << "]\n";
+  }
+}
+
 void PrintFileInfo(const std::string& path, const gatun::FileInfo& info)
 {
   std::cout << "file:            " << path << " (" << info.fileBytes << " bytes)\n"
@@ -548,6 +611,7 @@ void PrintFileInfo(const std::string& path, const gatun::FileInfo& info)
             << std::setprecision(17) << "bounds:          [" << info.bounds[0] << ", "
             << info.bounds[1] << "] x [" << info.bounds[2] << ", " << info.bounds[3] << "] x ["
             << info.bounds[4] << ", " << info.bounds[5] << "]\n";
+  PrintPieces(info);
   PrintArrays("point arrays", info.pointArrays);
   PrintArrays("cell arrays", info.cellArrays);
   const bool hasFieldSection = std::any_of(info.sections.begin(), info.sections.end(),
@@ -595,10 +659,11 @@ bool LoadMesh(const std::string& path, bool tetrahedralize, gatun::Mesh& mesh)
 }
 
 int EncodeInMemory(const std::string& path, const gatun::Mesh& mesh, bool keepOrder,
-  std::vector<uint8_t>& bytes, gatun::EncodeStats& stats)
+  uint32_t pieces, std::vector<uint8_t>& bytes, gatun::EncodeStats& stats)
 {
   gatun::EncoderOptions options;
   options.keepOriginalOrder = keepOrder;
+  options.pieces = pieces;
   gatun::Status status = gatun::encode(mesh, options, bytes, &stats);
   return status ? ExitOk : Fail(path, "encoding failed: " + status.message());
 }
@@ -618,6 +683,7 @@ int Compress(const Arguments& args)
   writer->SetFileName(out.c_str());
   writer->SetKeepOriginalOrder(args.keepOrder);
   writer->SetTetrahedralizeOnWrite(args.tetrahedralize);
+  writer->SetNumberOfPieces(int(args.pieces));
   AttachProgress(writer, "compress");
   const bool ok = writer->Write() != 0;
   const std::string errors = Output()->TakeErrors();
@@ -700,7 +766,7 @@ int InfoOfGatunFile(const Arguments& args)
   }
   std::vector<uint8_t> again;
   gatun::EncodeStats stats;
-  const int rc = EncodeInMemory(path, mesh, info.keepsOriginalOrder, again, stats);
+  const int rc = EncodeInMemory(path, mesh, info.keepsOriginalOrder, info.pieceCount(), again, stats);
   if (rc == ExitOk)
   {
     std::cout << "(measured by re-encoding the decoded mesh in memory)\n";
@@ -723,7 +789,7 @@ int Info(const Arguments& args)
   }
   std::vector<uint8_t> bytes;
   gatun::EncodeStats stats;
-  if (EncodeInMemory(path, mesh, args.keepOrder, bytes, stats) != ExitOk)
+  if (EncodeInMemory(path, mesh, args.keepOrder, args.pieces, bytes, stats) != ExitOk)
   {
     return ExitError;
   }
@@ -748,7 +814,7 @@ int Verify(const Arguments& args)
   }
   std::vector<uint8_t> bytes;
   gatun::EncodeStats stats;
-  if (EncodeInMemory(path, original, true, bytes, stats) != ExitOk)
+  if (EncodeInMemory(path, original, true, args.pieces, bytes, stats) != ExitOk)
   {
     return ExitError;
   }
@@ -796,7 +862,7 @@ int Run(int argc, char* argv[])
   Arguments args;
   if (command == "compress")
   {
-    return ParseArguments(argc, argv, "--no-order --tetrahedralize ", 2, args) ? Compress(args)
+    return ParseArguments(argc, argv, "--no-order --tetrahedralize --pieces ", 2, args) ? Compress(args)
                                                                                : ExitError;
   }
   if (command == "decompress")
@@ -805,7 +871,7 @@ int Run(int argc, char* argv[])
   }
   if (command == "info")
   {
-    return ParseArguments(argc, argv, "--commands --no-order --tetrahedralize ", 1, args)
+    return ParseArguments(argc, argv, "--commands --no-order --tetrahedralize --pieces ", 1, args)
       ? Info(args)
       : ExitError;
   }
@@ -815,7 +881,7 @@ int Run(int argc, char* argv[])
   }
   if (command == "verify")
   {
-    return ParseArguments(argc, argv, "--tetrahedralize ", 1, args) ? Verify(args) : ExitError;
+    return ParseArguments(argc, argv, "--tetrahedralize --pieces ", 1, args) ? Verify(args) : ExitError;
   }
   std::cerr << (command.empty() ? std::string("gatun: no command given")
                                 : "gatun: unknown command '" + command + "'")

@@ -3,9 +3,6 @@
 #include "gatun/Pieces.h"
 
 #include "Container.h"
-#include "Limits.h"
-#include "ParallelFor.h"
-#include "PieceMap.h"
 #include "PieceTable.h"
 #include "PiecedFile.h"
 

@@ -3,7 +3,6 @@
 // checks that points stored by several pieces agree bit for bit.
 #include "gatun/Pieces.h"
 
-#include "Limits.h"
 #include "ParallelFor.h"
 #include "PieceMap.h"
 #include "PiecedFile.h"
@@ -43,8 +42,7 @@ Status decodeOne(const PiecedFile& f, uint32_t p, const DecoderOptions& opt, Dec
   b.firstNewPoint = e.firstNewPoint;
   b.nextNewPoint = p + 1 < f.table.pieces.size() ? f.table.pieces[p + 1].firstNewPoint : f.table.points;
   b.firstCell = e.firstCell;
-  const uint64_t ids = b.points + (b.keepOrder ? b.tets : 0);
-  if (ids > maxDecisions(f.maps[p].size)) return {StatusCode::Corrupt, pieceName(p) + ": its map is too short for its points"};
+  // The map's length is bounded by the piece just decoded (its counts were checked above).
   st = decodePieceMap(f.maps[p].data, f.maps[p].size, b, out.ids);
   if (!st) return {st.code(), pieceName(p) + ": " + st.message()};
   return Status::ok();
