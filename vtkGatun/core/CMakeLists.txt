@@ -36,6 +36,7 @@ add_library(gatun_core STATIC
   src/render/TransferFunction.cpp
   src/render/Optics.cpp
   src/render/StreamingRayCaster.cpp
+  src/render/PieceRender.cpp
 )
 add_library(Gatun::core ALIAS gatun_core)
 target_include_directories(gatun_core PUBLIC

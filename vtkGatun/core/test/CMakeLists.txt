@@ -4,6 +4,7 @@ add_executable(gatun_core_tests
   CodecRoundTripTest.cpp
   CorruptionTest.cpp
   PiecesTest.cpp
+  PieceRenderTest.cpp
   OpticsTest.cpp
   ReferenceRenderer.cpp
   RenderMeshes.cpp

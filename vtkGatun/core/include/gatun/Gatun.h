@@ -3,6 +3,7 @@
 #include "gatun/Decoder.h"
 #include "gatun/Encoder.h"
 #include "gatun/Mesh.h"
+#include "gatun/PieceRender.h"
 #include "gatun/Pieces.h"
 #include "gatun/Stats.h"
 #include "gatun/Status.h"

@@ -1,0 +1,120 @@
+// Whole-file rendering over pieces (gatun/PieceRender.h).
+#include "gatun/PieceRender.h"
+
+#include "VectorMath.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace gatun {
+namespace {
+
+/// The camera's frame: view direction f, right r and up u (orthonormal, as rayForPixel).
+void cameraFrame(const Camera& c, double f[3], double r[3], double u[3]) {
+  for (int k = 0; k < 3; ++k) f[k] = c.focalPoint[k] - c.position[k];
+  normalize(f);
+  cross(f, c.viewUp, r);
+  normalize(r);
+  cross(r, f, u);
+}
+
+/// Composites `piece` behind `acc` (premultiplied, front to back).
+void compositeBehind(const Image& piece, Image& acc) {
+  for (size_t i = 0; i < acc.rgba.size(); i += 4) {
+    const float t = 1.0f - acc.rgba[i + 3];
+    for (int k = 0; k < 4; ++k) acc.rgba[i + k] += t * piece.rgba[i + k];
+  }
+}
+
+void accumulate(const RenderCounters& c, RenderCounters& t) {
+  t.tetsDecoded += c.tetsDecoded;
+  t.tetsTouched += c.tetsTouched;
+  t.tetsSkipped += c.tetsSkipped;
+  t.tetsFreedAtOnce += c.tetsFreedAtOnce;
+  t.tetsForced += c.tetsForced;
+  t.peakLiveTets = std::max(t.peakLiveTets, c.peakLiveTets);
+  t.peakLiveFaces = std::max(t.peakLiveFaces, c.peakLiveFaces);
+  t.peakRaysInFlight = std::max(t.peakRaysInFlight, c.peakRaysInFlight);
+  t.peakBytes = std::max(t.peakBytes, c.peakBytes);
+  t.segments += c.segments;
+  t.pieces += c.pieces;
+  t.raysDropped += c.raysDropped;
+}
+
+} // namespace
+
+bool boxMayBeVisible(const Camera& c, const double b[6]) {
+  double f[3], r[3], u[3];
+  cameraFrame(c, f, r, u);
+  const double aspect = double(c.width) / double(c.height);
+  // One pixel of margin on each side: rays go through pixel centres inside the image.
+  const double marginX = 1.0 + 2.0 / c.width, marginY = 1.0 + 2.0 / c.height;
+  const double t = c.parallel ? 0.0 : std::tan(0.5 * c.viewAngle * M_PI / 180.0);
+  // For each frustum plane, is every corner outside it?
+  bool out[6] = {true, true, true, true, true, true};
+  for (int corner = 0; corner < 8; ++corner) {
+    const double p[3] = {b[corner & 1], b[2 + ((corner >> 1) & 1)], b[4 + ((corner >> 2) & 1)]};
+    const double q[3] = {p[0] - c.position[0], p[1] - c.position[1], p[2] - c.position[2]};
+    const double x = dot(q, r), y = dot(q, u), z = dot(q, f);
+    const double halfW = (c.parallel ? c.parallelScale : z * t) * aspect * marginX;
+    const double halfH = (c.parallel ? c.parallelScale : z * t) * marginY;
+    out[0] = out[0] && z < c.nearClip;
+    out[1] = out[1] && z > c.farClip;
+    out[2] = out[2] && x < -halfW;
+    out[3] = out[3] && x > halfW;
+    out[4] = out[4] && y < -halfH;
+    out[5] = out[5] && y > halfH;
+  }
+  return !std::any_of(out, out + 6, [](bool o) { return o; });
+}
+
+Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays, const ScalarSelection& scalar,
+                  const Camera& camera, const TransferFunction& tf, const FileRenderOptions& options, Image& image,
+                  FileRenderCounters* counters) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FileInfo info;
+  Status st = readInfo(data, size, info);
+  if (!st) return st;
+  double f[3], r[3], u[3];
+  cameraFrame(camera, f, r, u);
+  const std::vector<uint32_t> order = visibilityOrder(info, camera.position, f, camera.parallel);
+  FileRenderCounters total;
+  total.pieces = info.pieceCount();
+  image.width = camera.width;
+  image.height = camera.height;
+  image.rgba.assign(size_t(camera.width) * camera.height * 4, 0.0f);
+  for (size_t i = 0; i < order.size(); ++i) {
+    const uint32_t p = order[i];
+    if (options.cullPieces && !info.pieces.empty() && !boxMayBeVisible(camera, info.pieces[p].bounds)) {
+      ++total.piecesCulled;
+      continue;
+    }
+    const uint8_t* begin = nullptr;
+    size_t length = 0;
+    st = pieceStream(data, size, p, begin, length);
+    TetStream stream;
+    if (st) st = stream.open(begin, length, arrays);
+    RenderOptions ro = options.render;
+    bool stopped = false;
+    if (options.render.progress) // this piece's share of the whole; a "stop" ends the file too
+      ro.progress = [&, i](double fraction) {
+        stopped = stopped || !options.render.progress((double(i) + fraction) / double(order.size()));
+        return !stopped;
+      };
+    Image piece;
+    RenderCounters c;
+    if (st) st = renderStream(stream, scalar, camera, tf, ro, piece, &c);
+    if (!st) return info.pieces.empty() ? st : Status{st.code(), "piece " + std::to_string(p) + ": " + st.message()};
+    if (total.piecesRendered == 0) total.total.firstPartialSeconds = c.firstPartialSeconds;
+    ++total.piecesRendered;
+    accumulate(c, total.total);
+    compositeBehind(piece, image);
+    if (stopped) break;
+  }
+  total.total.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (counters) *counters = total;
+  return Status::ok();
+}
+
+} // namespace gatun
