@@ -355,14 +355,8 @@ bool ChooseArray(const gatun::FileInfo& info, const std::string& name, bool& cel
 }
 
 gatun::Status ScanRange(const std::vector<uint8_t>& bytes, const gatun::StreamOptions& options,
-  bool cell, double range[2])
+  bool cell, uint32_t pieces, double range[2])
 {
-  gatun::TetStream stream;
-  gatun::Status status = stream.open(bytes.data(), bytes.size(), options);
-  if (!status)
-  {
-    return status;
-  }
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   auto add = [&](double v) {
     if (v == v)
@@ -371,24 +365,36 @@ gatun::Status ScanRange(const std::vector<uint8_t>& bytes, const gatun::StreamOp
       hi = std::max(hi, v);
     }
   };
-  gatun::StreamTet tet;
-  while (stream.next(tet))
+  for (uint32_t p = 0; p < pieces; ++p)
   {
-    if (cell)
+    const uint8_t* begin = nullptr;
+    size_t length = 0;
+    gatun::TetStream stream;
+    gatun::Status status = gatun::pieceStream(bytes.data(), bytes.size(), p, begin, length);
+    status = status ? stream.open(begin, length, options) : status;
+    if (!status)
     {
-      add(stream.cellValue(0, 0));
+      return status;
     }
-    else
+    gatun::StreamTet tet;
+    while (stream.next(tet))
     {
-      for (uint32_t v : tet.v)
+      if (cell)
       {
-        add(stream.pointValue(0, v, 0));
+        add(stream.cellValue(0, 0));
+      }
+      else
+      {
+        for (uint32_t v : tet.v)
+        {
+          add(stream.pointValue(0, v, 0));
+        }
       }
     }
-  }
-  if (!stream.status())
-  {
-    return stream.status();
+    if (!stream.status())
+    {
+      return stream.status();
+    }
   }
   if (!(lo <= hi))
   {
@@ -547,7 +553,7 @@ int gatunRender(int argc, char** argv)
   double range[2] = { a.range[0], a.range[1] };
   if (!a.haveRange)
   {
-    status = ScanRange(bytes, streamOptions, cell, range);
+    status = ScanRange(bytes, streamOptions, cell, info.pieceCount(), range);
     if (!status)
     {
       return RenderFail(a.in, status.message());
@@ -561,19 +567,16 @@ int gatunRender(int argc, char** argv)
     DefaultTransferFunction(range, a.unitDistance > 0 ? a.unitDistance : diagonal / 50.0);
   const gatun::Camera cam = FitCamera(b, a.width, a.height, a.azimuth, a.elevation);
 
-  gatun::RenderOptions options;
-  options.integrator = a.sampled ? gatun::Integrator::Sampled : gatun::Integrator::Exact;
-  options.sampleDistance = a.step;
-  options.threads = a.threads;
-  gatun::TetStream stream;
-  status = stream.open(bytes.data(), bytes.size(), streamOptions);
+  gatun::FileRenderOptions options;
+  options.render.integrator = a.sampled ? gatun::Integrator::Sampled : gatun::Integrator::Exact;
+  options.render.sampleDistance = a.step;
+  options.render.threads = a.threads;
   gatun::Image image;
-  gatun::RenderCounters counters;
-  if (status)
-  {
-    status = gatun::renderStream(stream, gatun::ScalarSelection{ cell, 0, 0 }, cam, tf, options,
-      image, &counters);
-  }
+  gatun::FileRenderCounters fileCounters;
+  // Piece by piece for a multi-piece file (pieces outside the view are not decoded).
+  status = gatun::renderFile(bytes.data(), bytes.size(), streamOptions,
+    gatun::ScalarSelection{ cell, 0, 0 }, cam, tf, options, image, &fileCounters);
+  const gatun::RenderCounters& counters = fileCounters.total;
   if (!status)
   {
     return RenderFail(a.in, "rendering failed: " + status.message());
@@ -592,7 +595,13 @@ int gatunRender(int argc, char** argv)
             << (cell ? "cell" : "point") << " array '" << name << "' over [" << range[0] << ", "
             << range[1] << "], " << counters.tetsDecoded << " tetrahedra decoded ("
             << counters.tetsTouched << " touched), " << std::fixed << std::setprecision(3)
-            << counters.totalSeconds << " s\n";
+            << counters.totalSeconds << " s";
+  if (fileCounters.pieces > 1)
+  {
+    std::cout << ", " << fileCounters.piecesRendered << " of " << fileCounters.pieces
+              << " pieces rendered (" << fileCounters.piecesCulled << " outside the view)";
+  }
+  std::cout << "\n";
   if (counters.raysDropped)
   {
     std::cerr << "gatun: render: warning: the engine dropped " << counters.raysDropped
