@@ -216,6 +216,14 @@ gatun_add_test(gatun.cli.combustor.pieces
     "${GATUN_TEST_TEMP}/cli-combustor-pieces/combustor.vtu" "${GATUN_TEST_TEMP}/cli-combustor-pieces"
     --pieces 8 --combustor $<TARGET_FILE:gatunLoadCombustor> "${GATUN_COMBUSTOR_DIR}"
   LABELS "cli;combustor;pieces")
+# The size cost and decode speed-up of pieces (run by hand on the combustor and the 1.08M grid:
+# gatun_pieces_benchmark --combustor DIR --mesh curv_large_f32); ctest runs a small smoke run.
+add_executable(gatun_pieces_benchmark Benchmarks/PiecesBenchmark.cxx)
+target_link_libraries(gatun_pieces_benchmark PRIVATE gatunTestDriverSupport gatun_core)
+gatun_add_test(gatun.benchmark.pieces.smoke
+  COMMAND $<TARGET_FILE:gatun_pieces_benchmark> --mesh curv_small_f32 --pieces 1,2,8 --repeat 1
+    --temp "${GATUN_TEST_TEMP}"
+  LABELS "benchmark-smoke;pieces")
 gatun_add_test(gatun.cli.combustor
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_roundtrip.sh" ${_gatun_cli} ${_gatun_check}
     "${GATUN_TEST_TEMP}/cli-combustor/combustor.vtu" "${GATUN_TEST_TEMP}/cli-combustor"
