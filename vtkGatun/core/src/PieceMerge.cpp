@@ -60,21 +60,33 @@ bool sameLayout(const AttributeSet& a, const AttributeSet& b) {
   return true;
 }
 
-/// Output slot of each whole-mesh id: the rank among the ids the decoded pieces hold.
+/// Output slot of each whole-mesh id: the rank among the ids the decoded pieces hold. For the
+/// whole file every id is its own slot (coverage is checked after the merge), which spares a
+/// sort and a search per point and cell.
 class Slots {
 public:
-  void build(const std::vector<DecodedPiece>& pieces, bool points) {
+  void build(const std::vector<DecodedPiece>& pieces, bool points, bool whole, uint64_t total) {
+    Identity = whole;
+    if (whole) {
+      Count = size_t(total);
+      return;
+    }
     for (const auto& p : pieces) {
       const auto& ids = points ? p.ids.points : p.ids.cells;
       Ids.insert(Ids.end(), ids.begin(), ids.end());
     }
     std::sort(Ids.begin(), Ids.end());
     Ids.erase(std::unique(Ids.begin(), Ids.end()), Ids.end());
+    Count = Ids.size();
   }
-  size_t size() const { return Ids.size(); }
-  uint32_t operator[](uint32_t id) const { return uint32_t(std::lower_bound(Ids.begin(), Ids.end(), id) - Ids.begin()); }
+  size_t size() const { return Count; }
+  uint32_t operator[](uint32_t id) const {
+    return Identity ? id : uint32_t(std::lower_bound(Ids.begin(), Ids.end(), id) - Ids.begin());
+  }
 
 private:
+  bool Identity = false;
+  size_t Count = 0;
   std::vector<uint32_t> Ids;
 };
 
@@ -145,11 +157,14 @@ Status merge(std::vector<DecodedPiece>& pieces, bool whole, const PieceTable& ta
     if (!sameLayout(p.mesh.points, pieces[0].mesh.points) || !sameLayout(p.mesh.pointData, pieces[0].mesh.pointData) ||
         !sameLayout(p.mesh.cellData, pieces[0].mesh.cellData))
       return {StatusCode::Corrupt, pieceName(p.index) + " has other arrays than " + pieceName(pieces[0].index)};
+  // Whole file: the ids must cover the mesh; the pieces' points add up to at least the mesh's
+  // (each point is stored once or more), which also bounds the allocation below by real data.
+  uint64_t stored = 0;
+  for (const auto& p : pieces) stored += p.ids.points.size();
+  if (whole && stored < table.points) return {StatusCode::Corrupt, "the pieces do not cover every point of the mesh"};
   Slots points, cells;
-  points.build(pieces, true);
-  cells.build(pieces, false);
-  if (whole && (points.size() != table.points || cells.size() != table.tets))
-    return {StatusCode::Corrupt, "the pieces do not cover every point and cell of the mesh"};
+  points.build(pieces, true, whole, table.points);
+  cells.build(pieces, false, whole, table.tets);
   prepare(pieces[0].mesh, points.size(), cells.size(), out);
   std::vector<uint32_t> writer(points.size(), UINT32_MAX);
   std::vector<uint8_t> written(cells.size(), 0);
@@ -160,6 +175,9 @@ Status merge(std::vector<DecodedPiece>& pieces, bool whole, const PieceTable& ta
     if (p.index == 0) out.fieldData = std::move(p.mesh.fieldData);
     p.mesh = Mesh{}; // done with it: free before the next
   }
+  if (std::find(writer.begin(), writer.end(), UINT32_MAX) != writer.end() ||
+      std::find(written.begin(), written.end(), 0) != written.end())
+    return {StatusCode::Corrupt, "the pieces do not cover every point and cell of the mesh"};
   return Status::ok();
 }
 
