@@ -18,5 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   gatun::FileInfo info;
   (void)gatun::readInfo(data, size, info);
+  // A share of a multi-piece file (the path a parallel reader takes).
+  gatun::Mesh part;
+  (void)gatun::decodePieces(data, size, {1}, part, options);
   return 0;
 }

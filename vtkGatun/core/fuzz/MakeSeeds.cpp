@@ -22,10 +22,13 @@ int main(int argc, char** argv) {
   meshes.push_back(withArrays);
   int n = 0;
   for (const Mesh& m : meshes)
-    for (bool keep : {true, false}) {
+    for (int variant = 0; variant < 4; ++variant) {
+      // Order kept or not, one piece (version 1) or three (version 2).
+      const bool keep = variant % 2 == 0;
       std::vector<uint8_t> bytes;
       EncoderOptions o;
       o.keepOriginalOrder = keep;
+      o.pieces = variant < 2 ? 1 : 3;
       if (!encode(m, o, bytes).isOk()) return 1;
       std::string path = std::string(argv[1]) + "/seed" + std::to_string(n++) + ".gtn";
       if (!writeFile(path, bytes).isOk()) return 1;

@@ -123,10 +123,10 @@ Status decodeLayout(const uint8_t* data, size_t size, const DecoderOptions& opti
 namespace {
 
 Status decodeAllPieces(const uint8_t* data, size_t size, Mesh& mesh, const DecoderOptions& options, DecodeStats* stats) {
-  FileInfo info;
-  Status st = readPiecedInfo(data, size, info);
+  PiecedFile f;
+  Status st = openPiecedFile(data, size, options.verifyChecksums, f);
   if (!st) return st;
-  std::vector<uint32_t> all(info.pieceCount());
+  std::vector<uint32_t> all(f.pieces.size());
   for (uint32_t p = 0; p < all.size(); ++p) all[p] = p;
   st = decodePieces(data, size, all, mesh, options);
   if (st && stats) {
