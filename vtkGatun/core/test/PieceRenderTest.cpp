@@ -111,3 +111,45 @@ TEST(PieceRender, VersionOneFileRendersAsRenderStream) {
   EXPECT_EQ(run.image.rgba, direct.rgba);
   EXPECT_EQ(run.counters.pieces, 1u);
 }
+
+TEST(PieceRender, SharesCompositeToTheWhole) {
+  // What a parallel render does: each rank renders its share, the shares composited front to
+  // back in the order of their bisection subtrees give the image of the whole file.
+  const Mesh m = boxSx(10);
+  const std::vector<uint8_t> bytes = encodeIn(m, 8);
+  const Camera cam = oblique(false);
+  const FileRun whole = render(bytes, cam);
+  FileInfo info;
+  ASSERT_TRUE(readInfo(bytes.data(), bytes.size(), info).isOk());
+  double f[3] = {cam.focalPoint[0] - cam.position[0], cam.focalPoint[1] - cam.position[1],
+                 cam.focalPoint[2] - cam.position[2]};
+  const std::vector<uint32_t> order = visibilityOrder(info, cam.position, f, false);
+  // Two ranks of 4 pieces: rank 0 holds pieces 0-3 (the root's left subtree), rank 1 pieces 4-7.
+  std::vector<Image> shares;
+  for (uint32_t r = 0; r < 2; ++r) {
+    StreamOptions so;
+    so.pointArrays = {"s"};
+    FileRenderOptions o;
+    o.pieces = piecesForRank(8, r, 2);
+    Image im;
+    FileRenderCounters c;
+    ASSERT_TRUE(renderFile(bytes.data(), bytes.size(), so, ScalarSelection{}, cam, testTransferFunction(0.5), o, im, &c).isOk());
+    EXPECT_EQ(c.pieces, 4u);
+    shares.push_back(im);
+  }
+  const bool rank0First = order.front() < 4;
+  Image composite = shares[rank0First ? 0 : 1];
+  const Image& back = shares[rank0First ? 1 : 0];
+  for (size_t i = 0; i < composite.rgba.size(); i += 4) {
+    const float t = 1.0f - composite.rgba[i + 3];
+    for (int k = 0; k < 4; ++k) composite.rgba[i + k] += t * back.rgba[i + k];
+  }
+  const ImageErrors e = compareImages(composite, whole.image);
+  EXPECT_LE(e.maxAbsAll, 1e-5) << e.levels();
+  StreamOptions so;
+  so.pointArrays = {"s"};
+  FileRenderOptions bad;
+  bad.pieces = {8};
+  Image im;
+  EXPECT_FALSE(renderFile(bytes.data(), bytes.size(), so, ScalarSelection{}, cam, testTransferFunction(0.5), bad, im).isOk());
+}

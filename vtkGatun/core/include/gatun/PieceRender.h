@@ -16,11 +16,14 @@ struct FileRenderOptions {
   /// Skip pieces whose bounding box lies outside the view frustum (off: decode every piece;
   /// the image is the same, the tests compare both).
   bool cullPieces = true;
+  /// Render only these pieces (one process's share of a parallel render, gatun::piecesForRank);
+  /// empty: every piece.
+  std::vector<uint32_t> pieces;
 };
 
 struct FileRenderCounters {
   RenderCounters total; // summed over the pieces rendered (peaks: the largest of one piece)
-  uint32_t pieces = 0, piecesRendered = 0, piecesCulled = 0;
+  uint32_t pieces = 0, piecesRendered = 0, piecesCulled = 0; // pieces: those asked for
 };
 
 /// True when the box (xmin xmax ymin ymax zmin zmax) may be seen by the camera: not entirely

@@ -78,9 +78,19 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
   if (!st) return st;
   double f[3], r[3], u[3];
   cameraFrame(camera, f, r, u);
-  const std::vector<uint32_t> order = visibilityOrder(info, camera.position, f, camera.parallel);
+  std::vector<uint32_t> order = visibilityOrder(info, camera.position, f, camera.parallel);
+  for (uint32_t p : options.pieces)
+    if (p >= info.pieceCount())
+      return {StatusCode::InvalidArgument, "there is no piece " + std::to_string(p) + " (the file has " +
+                                               std::to_string(info.pieceCount()) + ")"};
+  if (!options.pieces.empty()) // keep the visibility order, drop the pieces not asked for
+    order.erase(std::remove_if(order.begin(), order.end(),
+                               [&](uint32_t p) {
+                                 return std::find(options.pieces.begin(), options.pieces.end(), p) == options.pieces.end();
+                               }),
+                order.end());
   FileRenderCounters total;
-  total.pieces = info.pieceCount();
+  total.pieces = uint32_t(order.size());
   image.width = camera.width;
   image.height = camera.height;
   image.rgba.assign(size_t(camera.width) * camera.height * 4, 0.0f);
