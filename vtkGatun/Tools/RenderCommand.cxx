@@ -355,47 +355,16 @@ bool ChooseArray(const gatun::FileInfo& info, const std::string& name, bool& cel
 }
 
 gatun::Status ScanRange(const std::vector<uint8_t>& bytes, const gatun::StreamOptions& options,
-  bool cell, uint32_t pieces, double range[2])
+  bool cell, double range[2])
 {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  auto add = [&](double v) {
-    if (v == v)
-    {
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-  };
-  for (uint32_t p = 0; p < pieces; ++p)
+  bool found = false;
+  gatun::Status status =
+    gatun::scalarRange(bytes.data(), bytes.size(), options, cell, {}, range, found);
+  if (!status)
   {
-    const uint8_t* begin = nullptr;
-    size_t length = 0;
-    gatun::TetStream stream;
-    gatun::Status status = gatun::pieceStream(bytes.data(), bytes.size(), p, begin, length);
-    status = status ? stream.open(begin, length, options) : status;
-    if (!status)
-    {
-      return status;
-    }
-    gatun::StreamTet tet;
-    while (stream.next(tet))
-    {
-      if (cell)
-      {
-        add(stream.cellValue(0, 0));
-      }
-      else
-      {
-        for (uint32_t v : tet.v)
-        {
-          add(stream.pointValue(0, v, 0));
-        }
-      }
-    }
-    if (!stream.status())
-    {
-      return stream.status();
-    }
+    return status;
   }
+  double lo = found ? range[0] : 0.0, hi = found ? range[1] : -1.0;
   if (!(lo <= hi))
   {
     lo = 0;
@@ -553,7 +522,7 @@ int gatunRender(int argc, char** argv)
   double range[2] = { a.range[0], a.range[1] };
   if (!a.haveRange)
   {
-    status = ScanRange(bytes, streamOptions, cell, info.pieceCount(), range);
+    status = ScanRange(bytes, streamOptions, cell, range);
     if (!status)
     {
       return RenderFail(a.in, status.message());

@@ -31,6 +31,11 @@ struct FileRenderCounters {
 /// plus a pixel of margin).
 bool boxMayBeVisible(const Camera& camera, const double bounds[6]);
 
+/// The range of the selected scalar (first component, NaN ignored) over the pieces listed
+/// (empty: all), by streaming them once. `found` is false when there is no finite value.
+Status scalarRange(const uint8_t* data, size_t size, const StreamOptions& arrays, bool cellData,
+                   const std::vector<uint32_t>& pieces, double range[2], bool& found);
+
 /// Renders the file `data` (arrays as in `arrays`, which the scalar selection refers to).
 Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
                   const ScalarSelection& scalar, const Camera& camera, const TransferFunction& tf,

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace gatun {
 namespace {
@@ -43,6 +44,44 @@ void accumulate(const RenderCounters& c, RenderCounters& t) {
 }
 
 } // namespace
+
+Status scalarRange(const uint8_t* data, size_t size, const StreamOptions& arrays, bool cellData,
+                   const std::vector<uint32_t>& pieces, double range[2], bool& found) {
+  FileInfo info;
+  Status st = readInfo(data, size, info);
+  if (!st) return st;
+  std::vector<uint32_t> list = pieces;
+  if (list.empty())
+    for (uint32_t p = 0; p < info.pieceCount(); ++p) list.push_back(p);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  auto add = [&](double v) {
+    if (v == v) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  };
+  for (uint32_t p : list) {
+    const uint8_t* begin = nullptr;
+    size_t length = 0;
+    TetStream stream;
+    st = pieceStream(data, size, p, begin, length);
+    if (st) st = stream.open(begin, length, arrays);
+    if (!st) return st;
+    StreamTet tet;
+    while (stream.next(tet)) {
+      if (cellData) add(stream.cellValue(0, 0));
+      else
+        for (uint32_t v : tet.v) add(stream.pointValue(0, v, 0));
+    }
+    if (!stream.status()) return stream.status();
+  }
+  found = lo <= hi;
+  if (found) {
+    range[0] = lo;
+    range[1] = hi;
+  }
+  return Status::ok();
+}
 
 bool boxMayBeVisible(const Camera& c, const double b[6]) {
   double f[3], r[3], u[3];
