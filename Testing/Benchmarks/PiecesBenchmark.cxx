@@ -7,7 +7,10 @@
 // points repeated on the cuts, piece-map bytes, encode time on 2 threads, and whole-file decode
 // time on 1 and on 2 threads with the speed-up, each decode checked bit for bit against the
 // mesh (the error column: "exact" or the first difference). Baseline: one piece (version 1)
-// in the same run. Times are the best of R runs. Nothing is asserted.
+// in the same run. Times are the best of R runs. Then partial decode: a zoomed view of one
+// corner rendered from the multi-piece file with the pieces outside the view skipped, against
+// the same render decoding every piece (time, tetrahedra decoded, renderer peak bytes, and the
+// image difference, which must be 0). Nothing is asserted.
 #include "GatunTestDriverUtilities.h"
 #include "GatunTestUtilities.h"
 
@@ -16,6 +19,7 @@
 #include <vtkUnstructuredGrid.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <iomanip>
@@ -138,6 +142,120 @@ void Print(const std::string& name, const gatun::Mesh& mesh, const std::vector<R
   }
 }
 
+/// A camera above the mesh zoomed onto the column at its (xmax, ymax) corner: it sees a few
+/// percent of the x-y extent, through the whole depth.
+gatun::Camera CornerCamera(const double b[6], int size)
+{
+  gatun::Camera c;
+  const double d[3] = { b[1] - b[0], b[3] - b[2], b[5] - b[4] };
+  const double diag = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  for (int k = 0; k < 2; ++k)
+  {
+    c.focalPoint[k] = c.position[k] = b[2 * k] + 0.9 * d[k];
+  }
+  c.focalPoint[2] = b[4] + 0.5 * d[2];
+  c.position[2] = b[5] + diag;
+  c.viewUp[0] = 0;
+  c.viewUp[1] = 1;
+  c.viewUp[2] = 0;
+  c.viewAngle = 6;
+  c.nearClip = 1e-3 * diag;
+  c.farClip = 10 * diag;
+  c.width = c.height = size;
+  return c;
+}
+
+struct ZoomRow
+{
+  uint32_t pieces = 0, culled = 0;
+  double culledSeconds = 0, allSeconds = 0, maxDiff = 0;
+  uint64_t culledTets = 0, allTets = 0, culledPeak = 0, allPeak = 0;
+  std::string error;
+};
+
+ZoomRow Zoom(const gatun::Mesh& mesh, uint32_t pieces)
+{
+  ZoomRow z;
+  z.pieces = pieces;
+  if (mesh.pointData.arrays.empty())
+  {
+    z.error = "no point array";
+    return z;
+  }
+  gatun::EncoderOptions o;
+  o.pieces = pieces;
+  o.keepOriginalOrder = false;
+  o.tryGenericCompressors = false;
+  std::vector<uint8_t> bytes;
+  gatun::FileInfo info;
+  gatun::Status s = gatun::encode(mesh, o, bytes);
+  s = s ? gatun::readInfo(bytes.data(), bytes.size(), info) : s;
+  gatun::StreamOptions so;
+  so.pointArrays = { mesh.pointData.arrays[0].name };
+  double range[2] = { 0, 1 };
+  bool found = false;
+  s = s ? gatun::scalarRange(bytes.data(), bytes.size(), so, false, {}, range, found) : s;
+  if (!s)
+  {
+    z.error = s.message();
+    return z;
+  }
+  gatun::TransferFunction tf;
+  tf.colorX = { range[0], range[1] };
+  tf.colorRGB = { { { 0.2, 0.3, 1.0 } }, { { 1.0, 0.3, 0.1 } } };
+  tf.opacityX = { range[0], range[1] };
+  tf.opacity = { 0.0, 0.5 };
+  tf.unitDistance = (info.bounds[1] - info.bounds[0]) / 50;
+  const gatun::Camera cam = CornerCamera(info.bounds, 256);
+  gatun::Image images[2];
+  for (int pass = 0; pass < 2; ++pass)
+  {
+    gatun::FileRenderOptions ro;
+    ro.cullPieces = pass == 0;
+    gatun::FileRenderCounters c;
+    const auto t0 = Clock::now();
+    s = gatun::renderFile(bytes.data(), bytes.size(), so, gatun::ScalarSelection{}, cam, tf, ro,
+      images[pass], &c);
+    const double t = Since(t0);
+    if (!s)
+    {
+      z.error = s.message();
+      return z;
+    }
+    (pass == 0 ? z.culledSeconds : z.allSeconds) = t;
+    (pass == 0 ? z.culledTets : z.allTets) = c.total.tetsDecoded;
+    (pass == 0 ? z.culledPeak : z.allPeak) = c.total.peakBytes;
+    if (pass == 0)
+      z.culled = c.piecesCulled;
+  }
+  for (size_t i = 0; i < images[0].rgba.size(); ++i)
+    z.maxDiff = std::max(z.maxDiff, double(std::abs(images[0].rgba[i] - images[1].rgba[i])));
+  return z;
+}
+
+void PrintZoom(const std::vector<ZoomRow>& rows)
+{
+  std::cout << "  zoomed view (256^2, the column at one corner, from above): partial decode vs decoding every piece\n"
+            << std::setw(7) << "pieces" << std::setw(8) << "culled" << std::setw(12) << "tets"
+            << std::setw(12) << "all tets" << std::setw(9) << "s" << std::setw(9) << "all s"
+            << std::setw(9) << "speedup" << std::setw(11) << "peak MB" << std::setw(11)
+            << "all peak" << "  max |diff|\n";
+  for (const ZoomRow& z : rows)
+  {
+    if (!z.error.empty())
+    {
+      std::cout << std::setw(7) << z.pieces << "  " << z.error << "\n";
+      continue;
+    }
+    std::cout << std::setw(7) << z.pieces << std::setw(8) << z.culled << std::setw(12)
+              << z.culledTets << std::setw(12) << z.allTets << std::setw(9)
+              << Fixed(z.culledSeconds, 3) << std::setw(9) << Fixed(z.allSeconds, 3)
+              << std::setw(9) << Fixed(z.allSeconds / z.culledSeconds, 2) << std::setw(11)
+              << Fixed(z.culledPeak / 1e6, 1) << std::setw(11) << Fixed(z.allPeak / 1e6, 1)
+              << "  " << z.maxDiff << "\n";
+  }
+}
+
 std::vector<uint32_t> ParseList(const std::string& s)
 {
   std::vector<uint32_t> out;
@@ -195,6 +313,14 @@ int main(int argc, char* argv[])
       problems += rows.back().error != "exact";
     }
     Print(name, mesh, rows);
+    std::vector<ZoomRow> zoom;
+    for (uint32_t n : counts)
+      if (n > 1)
+      {
+        zoom.push_back(Zoom(mesh, n));
+        problems += !zoom.back().error.empty() || zoom.back().maxDiff != 0;
+      }
+    PrintZoom(zoom);
   }
   return problems ? 1 : 0;
 }
