@@ -142,6 +142,25 @@ foreach(_mesh IN LISTS GATUN_LARGE_MESHES)
     COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --temp "${GATUN_TEST_TEMP}/vtk.${_mesh}.noorder" --quick --no-order
     LABELS "vtk;large" TIMEOUT 600)
 endforeach()
+# Multi-piece files through vtkGatunWriter / vtkGatunReader, with the shares of 2 and 3 processes.
+foreach(_mesh curv_medium_f32 edge_unused_points edge_arrays tetgen_cavity)
+  foreach(_order order noorder)
+    gatun_vtk_scratch("vtk.${_mesh}.pieces.${_order}")
+    set(_flag "")
+    if(_order STREQUAL "noorder")
+      set(_flag "--no-order")
+    endif()
+    gatun_add_test(gatun.vtk.${_mesh}.pieces.${_order}
+      COMMAND $<TARGET_FILE:TestGatunRoundTrip> --mesh ${_mesh} --pieces 5 ${_flag}
+        --temp "${GATUN_TEST_TEMP}/vtk.${_mesh}.pieces.${_order}"
+      LABELS "vtk;pieces")
+  endforeach()
+endforeach()
+gatun_vtk_scratch("vtk.combustor.pieces")
+gatun_add_test(gatun.vtk.combustor.pieces
+    COMMAND $<TARGET_FILE:TestGatunRoundTrip> --combustor "${GATUN_COMBUSTOR_DIR}" --pieces 8
+      --temp "${GATUN_TEST_TEMP}/vtk.combustor.pieces"
+  LABELS "vtk;combustor;pieces")
 gatun_vtk_scratch("vtk.combustor.order")
 gatun_add_test(gatun.vtk.combustor.order
     COMMAND $<TARGET_FILE:TestGatunRoundTrip> --combustor "${GATUN_COMBUSTOR_DIR}" --temp "${GATUN_TEST_TEMP}/vtk.combustor.order"
@@ -211,6 +230,10 @@ foreach(_mesh curv_medium_f32 tetgen_cavity edge_unused_points edge_nonmanifold_
       "${GATUN_TEST_DATA}/${_mesh}.vtu" "${GATUN_TEST_TEMP}/cli-pieces" --pieces 5
     LABELS "cli;pieces" FIXTURES gatun_meshes)
 endforeach()
+gatun_add_test(gatun.cli.render.pieces
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_render_pieces.sh" ${_gatun_cli} "${Python3_EXECUTABLE}"
+    "${GATUN_TEST_DATA}/curv_medium_f32.vtu" "${GATUN_TEST_TEMP}/cli-render-pieces"
+  LABELS "cli;pieces;render" FIXTURES gatun_meshes)
 gatun_add_test(gatun.cli.combustor.pieces
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/cli_roundtrip.sh" ${_gatun_cli} ${_gatun_check}
     "${GATUN_TEST_TEMP}/cli-combustor-pieces/combustor.vtu" "${GATUN_TEST_TEMP}/cli-combustor-pieces"

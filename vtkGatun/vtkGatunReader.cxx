@@ -11,12 +11,15 @@
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkSMPTools.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStringArray.h"
 #include "vtkTypeInt64Array.h"
+#include "vtkTypeUInt32Array.h"
 #include "vtkUnstructuredGrid.h"
 
 #include "gatun/Decoder.h"
+#include "gatun/Pieces.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -269,13 +272,15 @@ int vtkGatunReader::RequestInformation(
     return this->Fail(vtkGatunMeshAdapter::ErrorCodeFor(status.code()), status.message());
   }
   this->UpdateSelections(info);
+  this->NumberOfFilePieces = static_cast<int>(info.pieceCount());
   outputVector->GetInformationObject(0)->Set(
     vtkAlgorithm::CAN_HANDLE_PIECE_REQUEST(), 1);
   return 1;
 }
 
 //------------------------------------------------------------------------------
-bool vtkGatunReader::Decode(vtkUnstructuredGrid* output, bool streamingOnly)
+bool vtkGatunReader::Decode(
+  vtkUnstructuredGrid* output, bool streamingOnly, int piece, int numberOfPieces)
 {
   gatun::DecoderOptions options;
   const bool partial = streamingOnly || !AllEnabled(this->PointDataArraySelection) ||
@@ -297,10 +302,24 @@ bool vtkGatunReader::Decode(vtkUnstructuredGrid* output, bool streamingOnly)
     this->UpdateProgress(fraction);
     return !this->GetAbortExecute();
   };
+  options.threads = static_cast<unsigned>(vtkSMPTools::GetEstimatedNumberOfThreads());
   gatun::Mesh mesh;
   gatun::DecodeStats stats;
-  gatun::Status status =
-    gatun::decode(this->Bytes.data(), this->Bytes.size(), mesh, options, &stats);
+  gatun::Status status;
+  // This process's share of the pieces (all of them for one process).
+  const std::vector<uint32_t> share = gatun::piecesForRank(
+    static_cast<uint32_t>(this->NumberOfFilePieces), static_cast<uint32_t>(piece),
+    static_cast<uint32_t>(numberOfPieces));
+  if (this->NumberOfFilePieces > 1)
+  {
+    status = gatun::decodePieces(this->Bytes.data(), this->Bytes.size(), share, mesh, options);
+    stats.points = mesh.pointCount();
+    stats.tets = mesh.tetCount();
+  }
+  else
+  {
+    status = gatun::decode(this->Bytes.data(), this->Bytes.size(), mesh, options, &stats);
+  }
   std::vector<uint8_t>().swap(this->Bytes); // give the file's memory back before building VTK's
   this->BytesKey.clear();
   if (!status)
@@ -326,7 +345,7 @@ bool vtkGatunReader::Decode(vtkUnstructuredGrid* output, bool streamingOnly)
   }
   if (streamingOnly)
   {
-    this->AddStreamMarker(output, stats.tets);
+    this->AddStreamMarker(output, stats.tets, share);
   }
   this->LastNumberOfPoints = stats.points;
   this->LastNumberOfTetrahedra = stats.tets;
@@ -335,7 +354,8 @@ bool vtkGatunReader::Decode(vtkUnstructuredGrid* output, bool streamingOnly)
 }
 
 //------------------------------------------------------------------------------
-void vtkGatunReader::AddStreamMarker(vtkUnstructuredGrid* output, uint64_t tets) const
+void vtkGatunReader::AddStreamMarker(
+  vtkUnstructuredGrid* output, uint64_t tets, const std::vector<uint32_t>& share) const
 {
   // An absolute path: the consumer may run with another working directory (pvserver).
   std::error_code ec;
@@ -348,6 +368,17 @@ void vtkGatunReader::AddStreamMarker(vtkUnstructuredGrid* output, uint64_t tets)
   count->InsertNextValue(static_cast<vtkTypeInt64>(tets));
   output->GetFieldData()->AddArray(file);
   output->GetFieldData()->AddArray(count);
+  if (this->NumberOfFilePieces > 1)
+  {
+    // A multi-piece file: the renderer of this process streams only this share of it.
+    vtkNew<vtkTypeUInt32Array> pieces;
+    pieces->SetName(vtkGatunReader::GetStreamPiecesArrayName());
+    for (uint32_t p : share)
+    {
+      pieces->InsertNextValue(p);
+    }
+    output->GetFieldData()->AddArray(pieces);
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -364,7 +395,17 @@ int vtkGatunReader::RequestData(
   const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
     ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
     : 0;
-  if (piece > 0)
+  const int numberOfPieces =
+    outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+    ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+    : 1;
+  if (piece < 0 || piece >= numberOfPieces)
+  {
+    return this->Fail(vtkErrorCode::UserError,
+      "piece " + std::to_string(piece) + " of " + std::to_string(numberOfPieces) +
+        " requested");
+  }
+  if (piece > 0 && this->NumberOfFilePieces <= 1)
   {
     // The whole mesh goes to piece 0; decoding it again for other pieces would only cost time.
     std::vector<uint8_t>().swap(this->Bytes);
@@ -376,7 +417,7 @@ int vtkGatunReader::RequestData(
   {
     return 0;
   }
-  if (!this->Decode(output, streamingOnly))
+  if (!this->Decode(output, streamingOnly, piece, numberOfPieces))
   {
     return 0;
   }
@@ -439,4 +480,5 @@ void vtkGatunReader::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LastNumberOfPoints: " << this->LastNumberOfPoints << "\n";
   os << indent << "LastNumberOfTetrahedra: " << this->LastNumberOfTetrahedra << "\n";
   os << indent << "LastPeakWorkingSetBytes: " << this->LastPeakWorkingSetBytes << "\n";
+  os << indent << "NumberOfFilePieces: " << this->NumberOfFilePieces << "\n";
 }

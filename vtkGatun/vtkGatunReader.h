@@ -19,11 +19,14 @@
  * (vtkGatunStreamingRayCaster), a full vtkUnstructuredGrid would be a second, uncompressed copy
  * of the mesh that nobody reads. With StreamingOnly on, or when the request asks for it with
  * STREAMING_ONLY() (set by downstream in REQUEST_UPDATE_EXTENT, as ParaView's "Gatun Volume"
- * representation does), piece 0 gets a light stand-in instead: the points and the selected
+ * representation does), piece 0 (each process's share, for a multi-piece file) gets a light
+ * stand-in instead: the points and the selected
  * point arrays (so bounds, outlines, camera resets and colour-map ranges still work), no cells
  * and no cell arrays, the file's field data, and two field arrays that survive shallow copies
  * and ParaView's data delivery: GetStreamFileArrayName() (a vtkStringArray with the file's
  * absolute path) and GetStreamTetrahedraArrayName() (the number of tetrahedra in the file).
+ * For a multi-piece file each process's stand-in holds its share's points and a third array,
+ * GetStreamPiecesArrayName(), listing the share's pieces.
  * vtkGatunStreamingRayCaster recognizes such an input and streams that file. The request is a
  * vtkInformationIntegerRequestKey: the reader executes again whenever the requested mode
  * differs from the one its output was made in.
@@ -126,6 +129,8 @@ public:
    */
   static const char* GetStreamFileArrayName() { return "GatunStreamFile"; }
   static const char* GetStreamTetrahedraArrayName() { return "GatunStreamTetrahedra"; }
+  /// Multi-piece files only: the pieces of this process's share (vtkTypeUInt32Array).
+  static const char* GetStreamPiecesArrayName() { return "GatunStreamPieces"; }
   ///@}
 
   /**
@@ -142,6 +147,15 @@ public:
   vtkGetMacro(LastNumberOfTetrahedra, vtkTypeUInt64);
   vtkGetMacro(LastPeakWorkingSetBytes, vtkTypeUInt64);
   ///@}
+
+  /**
+   * Pieces in the file (1 for a version-1 file; vtkGatunWriter::NumberOfPieces), known after
+   * UpdateInformation(). With P processes asking for pieces (UPDATE_PIECE_NUMBER,
+   * UPDATE_NUMBER_OF_PIECES), each decodes only its share: a contiguous run of the file's
+   * bisection order, so a share is spatially compact. A one-piece file goes whole to piece 0.
+   * Pieces of one share decode on vtkSMPTools::GetEstimatedNumberOfThreads() threads.
+   */
+  vtkGetMacro(NumberOfFilePieces, int);
 
 protected:
   vtkGatunReader();
@@ -160,6 +174,7 @@ protected:
   vtkTypeUInt64 LastPeakWorkingSetBytes = 0;
   vtkTypeBool StreamingOnly = 0;
   vtkTypeBool LastOutputWasStreamingOnly = 0;
+  int NumberOfFilePieces = 1;
 
 private:
   vtkGatunReader(const vtkGatunReader&) = delete;
@@ -168,8 +183,9 @@ private:
   bool ReadBytes();
   bool Fail(unsigned long code, const std::string& problem);
   void UpdateSelections(const gatun::FileInfo& info);
-  bool Decode(vtkUnstructuredGrid* output, bool streamingOnly);
-  void AddStreamMarker(vtkUnstructuredGrid* output, uint64_t tets) const;
+  bool Decode(vtkUnstructuredGrid* output, bool streamingOnly, int piece, int numberOfPieces);
+  void AddStreamMarker(
+    vtkUnstructuredGrid* output, uint64_t tets, const std::vector<uint32_t>& share) const;
   static void SelectionModified(vtkObject*, unsigned long, void* clientData, void*);
 
   vtkCallbackCommand* SelectionObserver = nullptr;

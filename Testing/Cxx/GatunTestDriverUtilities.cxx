@@ -32,6 +32,7 @@ WriteResult WriteGatun(vtkUnstructuredGrid* grid, const std::string& path, const
   w->SetKeepOriginalOrder(o.KeepOriginalOrder);
   w->SetTetrahedralizeOnWrite(o.TetrahedralizeOnWrite);
   w->SetTryGenericCompressors(o.TryGenericCompressors);
+  w->SetNumberOfPieces(o.NumberOfPieces);
   r.ReturnValue = w->Write();
   r.ErrorCode = w->GetErrorCode();
   r.Messages = capture.Text();

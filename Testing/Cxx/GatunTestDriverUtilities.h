@@ -17,6 +17,7 @@ struct WriteOptions
   bool KeepOriginalOrder = true;
   bool TetrahedralizeOnWrite = false;
   bool TryGenericCompressors = true;
+  int NumberOfPieces = 1;
 };
 
 struct WriteResult

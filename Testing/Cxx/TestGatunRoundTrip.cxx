@@ -1,7 +1,7 @@
 // Round trip through vtkGatunWriter and vtkGatunReader, compared bit for bit.
 //
 //   TestGatunRoundTrip (--mesh NAME | --file PATH | --combustor DIR) --temp DIR
-//                      [--no-order] [--no-generic] [--quick]
+//                      [--no-order] [--no-generic] [--quick] [--pieces N]
 //
 // With the original order kept (default) the grid read back must equal the input exactly:
 // point type and coordinate bytes, cell types, connectivity and cell order, every array's name,
@@ -11,7 +11,9 @@
 //
 // Unless --quick, it also checks: a second encode of the decoded grid gives the identical file
 // (order kept); the reader's array selection (a disabled array is absent, the rest unchanged);
-// piece requests (piece 0 of 2 is the whole mesh, piece 1 is empty); the reader's statistics.
+// piece requests (one piece in the file: piece 0 of 2 is the whole mesh, piece 1 is empty; N
+// pieces: the shares of 2 and 3 processes partition the cells, each share's points are those
+// its cells use, and the shares together hold every point); the reader's statistics.
 #include "GatunTestDriverUtilities.h"
 #include "GatunTestUtilities.h"
 #include "MeshGenerators.h"
@@ -25,6 +27,7 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -58,6 +61,51 @@ double Seconds(std::chrono::steady_clock::time_point t0)
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// A multi-piece file read by 2 and 3 processes: the shares partition the cells, a share's
+/// points are exactly those its cells use (so no process holds points it does not need), and
+/// the shares together hold every point of the mesh and every array.
+std::vector<char> UsedPoints(vtkUnstructuredGrid* grid)
+{
+  std::vector<char> used(static_cast<size_t>(grid->GetNumberOfPoints()), 0);
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
+  {
+    vtkIdType n;
+    const vtkIdType* ids;
+    grid->GetCellPoints(c, n, ids);
+    for (vtkIdType k = 0; k < n; ++k)
+      used[static_cast<size_t>(ids[k])] = 1;
+  }
+  return used;
+}
+
+void CheckShares(vtkGatunReader* reader, vtkUnstructuredGrid* input)
+{
+  const std::vector<char> inputUsed = UsedPoints(input);
+  const bool inputHasUnused = std::count(inputUsed.begin(), inputUsed.end(), 0) > 0;
+  for (int ranks : { 2, 3 })
+  {
+    vtkIdType cells = 0, points = 0;
+    for (int r = 0; r < ranks; ++r)
+    {
+      reader->UpdatePiece(r, ranks, 0);
+      vtkUnstructuredGrid* share = reader->GetOutput();
+      cells += share->GetNumberOfCells();
+      points += share->GetNumberOfPoints();
+      const std::vector<char> used = UsedPoints(share);
+      // The points no cell uses belong to the last piece, hence to the last share.
+      Check((inputHasUnused && r == ranks - 1) || std::count(used.begin(), used.end(), 0) == 0,
+        "share " + std::to_string(r) + " of " + std::to_string(ranks) +
+          " holds only points its cells use");
+      Check(share->GetPointData()->GetNumberOfArrays() == input->GetPointData()->GetNumberOfArrays(),
+        "share " + std::to_string(r) + " of " + std::to_string(ranks) + " has every point array");
+    }
+    Check(cells == input->GetNumberOfCells(),
+      "the shares of " + std::to_string(ranks) + " processes hold every cell once");
+    Check(points >= input->GetNumberOfPoints(),
+      "the shares of " + std::to_string(ranks) + " processes hold every point");
+  }
+}
+
 /// Read `path` with `disabled` point (or cell) array switched off.
 vtkSmartPointer<vtkUnstructuredGrid> ReadWithout(
   const std::string& path, const std::string& disabled, bool point, std::string* messages)
@@ -82,6 +130,7 @@ int main(int argc, char* argv[])
 {
   std::string kind, what, temp = ".";
   bool keepOrder = true, generic = true, quick = false;
+  int pieces = 1;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -98,6 +147,8 @@ int main(int argc, char* argv[])
       generic = false;
     else if (a == "--quick")
       quick = true;
+    else if (a == "--pieces" && i + 1 < argc)
+      pieces = std::atoi(argv[++i]);
     else
     {
       std::cerr << "unknown argument " << a << "\n";
@@ -123,7 +174,8 @@ int main(int argc, char* argv[])
   {
     base = kind == "--combustor" ? "combustor" : what.substr(what.find_last_of('/') + 1);
   }
-  const std::string tag = base + (keepOrder ? "" : ".noorder") + (generic ? "" : ".nogeneric");
+  const std::string tag = base + (keepOrder ? "" : ".noorder") + (generic ? "" : ".nogeneric") +
+    (pieces > 1 ? ".p" + std::to_string(pieces) : "");
   const std::string gtn = temp + "/" + tag + ".gtn";
   std::cout << "input " << base << ": " << input->GetNumberOfPoints() << " points, "
             << input->GetNumberOfCells() << " cells (" << Seconds(tGen) << " s)\n";
@@ -131,6 +183,7 @@ int main(int argc, char* argv[])
   WriteOptions wo;
   wo.KeepOriginalOrder = keepOrder;
   wo.TryGenericCompressors = generic;
+  wo.NumberOfPieces = pieces;
   auto t0 = std::chrono::steady_clock::now();
   const WriteResult wr = WriteGatun(input, gtn, wo);
   const double tWrite = Seconds(t0);
@@ -219,15 +272,22 @@ int main(int argc, char* argv[])
             std::string("cell array '") + n + "' listed and enabled");
         }
       }
-      // Piece requests: piece 0 of 2 is the whole mesh, piece 1 of 2 is empty.
-      reader->UpdatePiece(1, 2, 0);
-      Check(reader->GetOutput()->GetNumberOfCells() == 0 &&
-          reader->GetOutput()->GetNumberOfPoints() == 0,
-        "piece 1 of 2 is empty");
-      reader->UpdatePiece(0, 2, 0);
+      if (pieces > 1)
+      {
+        CheckShares(reader, input);
+      }
+      else
+      {
+        // Piece requests: piece 0 of 2 is the whole mesh, piece 1 of 2 is empty.
+        reader->UpdatePiece(1, 2, 0);
+        Check(reader->GetOutput()->GetNumberOfCells() == 0 &&
+            reader->GetOutput()->GetNumberOfPoints() == 0,
+          "piece 1 of 2 is empty");
+      }
+      reader->UpdatePiece(0, 1, 0);
       const std::string d0 = keepOrder ? CompareExact(input, reader->GetOutput())
                                        : CompareUnordered(input, reader->GetOutput());
-      Check(d0.empty(), "piece 0 of 2 is the whole mesh: " + d0);
+      Check(d0.empty(), "piece 0 of 1 is the whole mesh: " + d0);
       Check(capture.Errors().empty(), "no errors during piece requests: " + capture.Errors());
     }
     // Array selection: switch off the first named point array, then the first named cell array.
