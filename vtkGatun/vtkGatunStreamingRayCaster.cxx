@@ -11,6 +11,7 @@
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
+#include "vtkTypeUInt32Array.h"
 #include "vtkInformation.h"
 #include "vtkMath.h"
 #include "vtkMatrix4x4.h"
@@ -525,7 +526,29 @@ struct vtkGatunStreamingRayCasterFrame
   gatun::ScalarSelection Scalar;
   bool Empty = false;
   std::string Path; // the file streamed, "" for an encoded input
+  std::vector<uint32_t> Pieces; // a parallel reader's share of a multi-piece file; empty: all
 };
+
+// The share of a multi-piece file a parallel vtkGatunReader's stand-in names. False when the
+// stand-in names no share (one process, or a one-piece file): render every piece.
+static bool StandInShare(vtkGatunStreamingRayCaster* self, std::vector<uint32_t>& pieces)
+{
+  vtkDataObject* input =
+    self->GetNumberOfInputConnections(0) > 0 ? self->GetInputDataObject(0, 0) : nullptr;
+  vtkFieldData* fields = input ? input->GetFieldData() : nullptr;
+  auto* share = vtkTypeUInt32Array::SafeDownCast(
+    fields ? fields->GetAbstractArray(vtkGatunReader::GetStreamPiecesArrayName()) : nullptr);
+  pieces.clear();
+  if (!share)
+  {
+    return false;
+  }
+  for (vtkIdType i = 0; i < share->GetNumberOfValues(); ++i)
+  {
+    pieces.push_back(share->GetValue(i));
+  }
+  return true;
+}
 
 bool vtkGatunStreamingRayCaster::PrepareFromFile(const std::string& path,
   vtkGatunStreamingRayCasterFrame& frame)
@@ -643,7 +666,19 @@ bool vtkGatunStreamingRayCaster::PrepareFrame(vtkGatunStreamingRayCasterFrame& f
   }
   this->GetInputAlgorithm()->UpdateWholeExtent();
   path = StandInFileName(this);
-  return path.empty() ? this->PrepareFromInput(frame) : this->PrepareFromFile(path, frame);
+  if (path.empty())
+  {
+    return this->PrepareFromInput(frame);
+  }
+  if (!this->PrepareFromFile(path, frame))
+  {
+    return false;
+  }
+  if (StandInShare(this, frame.Pieces))
+  {
+    frame.Empty = frame.Empty || frame.Pieces.empty(); // more processes than pieces
+  }
+  return true;
 }
 
 bool vtkGatunStreamingRayCaster::PrepareFromInput(vtkGatunStreamingRayCasterFrame& frame)
@@ -926,14 +961,19 @@ void vtkGatunStreamingRayCaster::RenderInternal(
     this->LastRenderSucceeded = 1;
     return;
   }
-  gatun::TetStream stream;
-  gatun::Status status = stream.open(frame.Data, frame.Size, frame.Stream);
-  if (status)
-  {
-    double zero = 0.0;
-    this->InvokeEvent(vtkCommand::VolumeMapperRenderProgressEvent, &zero);
-    status = gatun::renderStream(stream, frame.Scalar, cam, tf, options, image, &counters);
-  }
+  double zero = 0.0;
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderProgressEvent, &zero);
+  // Piece by piece for a multi-piece file, skipping the pieces outside the view.
+  gatun::FileRenderOptions fileOptions;
+  fileOptions.render = options;
+  fileOptions.pieces = frame.Pieces;
+  gatun::FileRenderCounters fileCounters;
+  gatun::Status status = gatun::renderFile(frame.Data, frame.Size, frame.Stream, frame.Scalar,
+    cam, tf, fileOptions, image, &fileCounters);
+  counters = fileCounters.total;
+  this->PiecesInFrame = fileCounters.pieces;
+  this->PiecesRendered = fileCounters.piecesRendered;
+  this->PiecesCulled = fileCounters.piecesCulled;
   this->TetsDecoded = counters.tetsDecoded;
   this->TetsTouched = counters.tetsTouched;
   this->TetsSkipped = counters.tetsSkipped;
@@ -1059,44 +1099,20 @@ int vtkGatunStreamingRayCaster::ComputeScalarRange(double range[2])
   {
     return 0;
   }
-  gatun::TetStream stream;
-  gatun::Status status = stream.open(frame.Data, frame.Size, frame.Stream);
-  double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
-  auto add = [&](double v) {
-    if (v == v)
-    {
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-  };
-  gatun::StreamTet tet;
-  while (status && stream.next(tet))
-  {
-    if (frame.Scalar.cellData)
-    {
-      add(stream.cellValue(0, 0));
-    }
-    else
-    {
-      for (uint32_t v : tet.v)
-      {
-        add(stream.pointValue(0, v, 0));
-      }
-    }
-  }
-  if (status)
-  {
-    status = stream.status();
-  }
+  // Over the whole file (every piece), so every process of a parallel render agrees.
+  double found[2] = { VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+  bool any = false;
+  gatun::Status status = gatun::scalarRange(
+    frame.Data, frame.Size, frame.Stream, frame.Scalar.cellData, {}, found, any);
   if (!status)
   {
     vtkErrorMacro("Cannot stream '" << path << "': " << status.message());
     return 0;
   }
-  if (lo <= hi)
+  if (any)
   {
-    range[0] = lo;
-    range[1] = hi;
+    range[0] = found[0];
+    range[1] = found[1];
   }
   return 1;
 }
@@ -1121,6 +1137,9 @@ void vtkGatunStreamingRayCaster::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PeakRaysInFlight: " << this->PeakRaysInFlight << "\n";
   os << indent << "PeakBytes: " << this->PeakBytes << "\n";
   os << indent << "RaysDropped: " << this->RaysDropped << "\n";
+  os << indent << "PiecesInFrame: " << this->PiecesInFrame << "\n";
+  os << indent << "PiecesRendered: " << this->PiecesRendered << "\n";
+  os << indent << "PiecesCulled: " << this->PiecesCulled << "\n";
   os << indent << "FirstPartialSeconds: " << this->FirstPartialSeconds << "\n";
   os << indent << "TotalSeconds: " << this->TotalSeconds << "\n";
   os << indent << "NumberOfEncodes: " << this->NumberOfEncodes << "\n";

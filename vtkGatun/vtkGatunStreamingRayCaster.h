@@ -194,6 +194,18 @@ public:
 
   ///@{
   /**
+   * Multi-piece files (vtkGatunWriter::NumberOfPieces): the pieces of the last render (all of
+   * the file's, or this process's share when the input is a stand-in of a parallel
+   * vtkGatunReader), how many were rendered and how many were skipped without being decoded
+   * because their bounding box lies outside the view frustum. 1, 1, 0 for a one-piece file.
+   */
+  vtkGetMacro(PiecesInFrame, vtkTypeUInt64);
+  vtkGetMacro(PiecesRendered, vtkTypeUInt64);
+  vtkGetMacro(PiecesCulled, vtkTypeUInt64);
+  ///@}
+
+  ///@{
+  /**
    * Bookkeeping of the caches: how many times an input grid was encoded, how many times a
    * file was read, the size of the compressed bytes rendered last, and whether the last
    * render streamed from a file (1) or from an encoded input (0).
@@ -241,6 +253,9 @@ protected:
   vtkTypeUInt64 RaysDropped = 0;
   double FirstPartialSeconds = 0.0;
   double TotalSeconds = 0.0;
+  vtkTypeUInt64 PiecesInFrame = 0;
+  vtkTypeUInt64 PiecesRendered = 0;
+  vtkTypeUInt64 PiecesCulled = 0;
 
   int NumberOfEncodes = 0;
   int NumberOfFileReads = 0;
