@@ -44,6 +44,19 @@
           array. Off writes faster and may be larger.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="NumberOfPieces"
+                         command="SetNumberOfPieces"
+                         number_of_elements="1"
+                         default_values="1">
+        <IntRangeDomain name="range" min="1" max="32768" />
+        <Documentation>
+          Split the mesh into this many spatially compact pieces, each coded independently
+          (1: one piece, a version-1 file). With several pieces each process of a parallel
+          ParaView (pvserver or pvbatch under mpiexec) decodes only its share, and one process
+          decodes the pieces on all its cores. Points on the cuts are stored once per piece, so
+          more pieces make a somewhat larger file.
+        </Documentation>
+      </IntVectorProperty>
       <!-- End of GatunWriterCore -->
     </Proxy>
   </ProxyGroup>
@@ -68,6 +81,7 @@
           <Property name="KeepOriginalOrder" />
           <Property name="TetrahedralizeOnWrite" />
           <Property name="TryGenericCompressors" />
+          <Property name="NumberOfPieces" />
         </ExposedProperties>
       </SubProxy>
       <InputProperty name="Input"

@@ -53,7 +53,8 @@ if(_gatun_missing)
   set(_gatun_display_tests GatunPlugin.Pvbatch GatunPlugin.GUI)
   if(GATUN_PLUGIN_VOLUME_MAPPER)
     list(APPEND _gatun_display_tests GatunPlugin.PvbatchGatunVolume GatunPlugin.GUIGatunVolume
-      GatunPlugin.ExamplePvbatch GatunPlugin.ClientServer1 GatunPlugin.ClientServer2)
+      GatunPlugin.ExamplePvbatch GatunPlugin.ClientServer1 GatunPlugin.ClientServer2
+      GatunPlugin.ClientServer2Pieces)
   endif()
   foreach(_test IN LISTS _gatun_display_tests)
     add_test(NAME ${_test} COMMAND sh -c "echo 'cannot run: missing${_gatun_missing}' >&2; exit 1")
@@ -107,6 +108,18 @@ else()
       endif()
       list(APPEND _gatun_client_server_tests ${_test})
     endforeach()
+    # (7) A multi-piece file on two ranks: each reads and renders its share (pvserver with a
+    # client, and pvbatch under mpiexec), compared with one process rendering the same file.
+    if(GATUN_PVSERVER AND GATUN_MPIEXEC)
+      add_test(NAME GatunPlugin.ClientServer2Pieces
+        COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/ClientServer/TestGatunClientServer.sh"
+          "${GATUN_PVBATCH}" "${GATUN_PVSERVER}" "${GATUN_MPIEXEC}" "${_gatun_plugin_file}"
+          2 "${_gatun_scratch}/client-server-2-pieces" 4)
+    else()
+      add_test(NAME GatunPlugin.ClientServer2Pieces COMMAND sh -c
+        "echo 'cannot run: pvserver or mpiexec (openmpi-bin) not found' >&2; exit 1")
+    endif()
+    list(APPEND _gatun_client_server_tests GatunPlugin.ClientServer2Pieces)
     set_tests_properties(GatunPlugin.PvbatchGatunVolume GatunPlugin.GUIGatunVolume
       GatunPlugin.ExamplePvbatch ${_gatun_client_server_tests} PROPERTIES
       ENVIRONMENT "PYTHONPATH=${GATUN_PARAVIEW_PYTHONPATH}"

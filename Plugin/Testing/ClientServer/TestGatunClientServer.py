@@ -14,6 +14,7 @@ Gatun Volume render on the server succeeds, streams the file and leaves the read
 stand-in; the screenshot equals the built-in session's (reference.png, made by pvbatch) within
 1/255 per channel.
 """
+import math
 import os
 import sys
 
@@ -24,6 +25,7 @@ from paraview import servermanager, simple  # noqa: E402
 import gatun_sample  # noqa: E402
 
 plugin, port, ranks, path, reference_png, reference_pt_png, scratch = sys.argv[1:8]
+pieces = int(sys.argv[8]) if len(sys.argv) > 8 else 1
 port, ranks = int(port), int(ranks)
 os.makedirs(scratch, exist_ok=True)
 
@@ -42,9 +44,16 @@ reader.UpdatePipeline()
 data = reader.GetDataInformation()
 points, cells = data.GetNumberOfPoints(), data.GetNumberOfCells()
 print("data information over %d rank(s): %d points, %d cells" % (ranks, points, cells))
-assert (points, cells) == (gatun_sample.EXPECTED_POINTS, gatun_sample.EXPECTED_CELLS), \
-    "expected the mesh once: %d points, %d cells" % (gatun_sample.EXPECTED_POINTS,
-                                                     gatun_sample.EXPECTED_CELLS)
+if pieces > 1 and ranks > 1:
+    # Each rank holds its share: every cell once, the points on the cuts between shares once
+    # per share that uses them.
+    assert cells == gatun_sample.EXPECTED_CELLS and points >= gatun_sample.EXPECTED_POINTS, \
+        "expected every cell once (%d) and at least %d points" % (gatun_sample.EXPECTED_CELLS,
+                                                                   gatun_sample.EXPECTED_POINTS)
+else:
+    assert (points, cells) == (gatun_sample.EXPECTED_POINTS, gatun_sample.EXPECTED_CELLS), \
+        "expected the mesh once: %d points, %d cells" % (gatun_sample.EXPECTED_POINTS,
+                                                         gatun_sample.EXPECTED_CELLS)
 
 def read_png(name):
     from vtkmodules.vtkIOImage import vtkPNGReader
@@ -63,8 +72,10 @@ for representation, reference_name in (("Gatun Volume", reference_png), ("Volume
     pixels, view, display = gatun_sample.gatun_volume_screenshot(reader, name, representation)
     assert gatun_sample.lit_pixels(pixels) > 0.05 * len(pixels), name + " is blank"
     stats = gatun_sample.compare(pixels, read_png(reference_name))
-    print("%s, client/server (%d rank(s)) vs built-in: %s"
-          % (representation, ranks, gatun_sample.describe(stats)))
+    rms = (sum(r * r for r in stats["rms"]) / 3.0) ** 0.5
+    psnr = float("inf") if rms == 0 else 20 * math.log10(255.0 / rms)
+    print("%s, client/server (%d rank(s), %d piece(s)) vs built-in: %s; PSNR %.1f dB"
+          % (representation, ranks, pieces, gatun_sample.describe(stats), psnr))
     results[representation] = stats
     if representation == "Gatun Volume":
         # The reader lives on the server: its state is the server's (process 0).

@@ -4,6 +4,11 @@
 # connects, loads the plugin on both sides, opens a .gtn and renders it as Gatun Volume.
 #
 #   TestGatunClientServer.sh <pvbatch> <pvserver> <mpiexec or -> <GatunPlugin.so> <ranks> <scratch>
+#                            [<pieces>]
+#
+# With <pieces> > 1 the file is a multi-piece .gtn: every rank reads and renders its share and
+# ParaView composites the ranks' images; the images must match the one-process image of the
+# same file. With <ranks> > 1 the same is also checked for pvbatch under mpiexec.
 #
 # Starts an Xvfb of its own (the server renders, the client shows the image) with -displayfd,
 # which picks a display number nobody uses: xvfb-run -a can pick one that another Xvfb on the
@@ -11,11 +16,11 @@
 # PYTHONPATH with ParaView's Python modules. Every process has a timeout; the server and the
 # Xvfb are killed on exit.
 set -euo pipefail
-if [ $# -ne 6 ]; then
-  echo "usage: $0 <pvbatch> <pvserver> <mpiexec or -> <GatunPlugin.so> <ranks> <scratch>" >&2
+if [ $# -ne 6 ] && [ $# -ne 7 ]; then
+  echo "usage: $0 <pvbatch> <pvserver> <mpiexec or -> <GatunPlugin.so> <ranks> <scratch> [<pieces>]" >&2
   exit 2
 fi
-pvbatch=$1 pvserver=$2 mpiexec=$3 plugin=$4 ranks=$5 scratch=$6
+pvbatch=$1 pvserver=$2 mpiexec=$3 plugin=$4 ranks=$5 scratch=$6 pieces=${7:-1}
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$scratch"
 
@@ -72,7 +77,20 @@ echo "Xvfb on $DISPLAY"
 
 # 1. The file and the built-in session's image of the scene.
 timeout 240 "$pvbatch" "$here/../Python/gatun_sample.py" "$plugin" "$gtn" "$reference" "$reference_pt" \
-  > "$scratch/pvbatch.log" 2>&1 || { cat "$scratch/pvbatch.log" >&2; fail "pvbatch (built-in reference)"; }
+  --pieces "$pieces" > "$scratch/pvbatch.log" 2>&1 ||
+  { cat "$scratch/pvbatch.log" >&2; fail "pvbatch (built-in reference)"; }
+
+# 1b. pvbatch under mpiexec: each rank renders its share of the same file.
+if [ "$ranks" -gt 1 ] && [ "$pieces" -gt 1 ]; then
+  [ "$mpiexec" != "-" ] && command -v "$mpiexec" > /dev/null || fail "mpiexec not found (package openmpi-bin)"
+  mpi_gatun=$scratch/mpi-pvbatch-gatun.png mpi_pt=$scratch/mpi-pvbatch-projected.png
+  timeout 240 "$mpiexec" --allow-run-as-root --oversubscribe -n "$ranks" "$pvbatch" \
+    "$here/../Python/gatun_sample.py" "$plugin" "$gtn" "$mpi_gatun" "$mpi_pt" --reuse \
+    > "$scratch/mpi-pvbatch.log" 2>&1 ||
+    { cat "$scratch/mpi-pvbatch.log" >&2; fail "mpiexec -n $ranks pvbatch"; }
+  /usr/bin/python3 "$here/compare_sessions.py" "mpiexec -n $ranks pvbatch" \
+    "$mpi_gatun" "$reference" "$mpi_pt" "$reference_pt" || fail "mpiexec pvbatch images"
+fi
 
 # 2. The server, on a free port, in a process group of its own (killed as a whole on exit).
 port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("localhost", 0)); print(s.getsockname()[1])')
@@ -94,7 +112,7 @@ grep -q "Accepting connection" "$log" || fail "pvserver did not accept connectio
 
 # 3. The client.
 timeout 240 /usr/bin/python3 "$here/TestGatunClientServer.py" "$plugin" "$port" "$ranks" "$gtn" \
-  "$reference" "$reference_pt" "$scratch" || fail "client"
+  "$reference" "$reference_pt" "$scratch" "$pieces" || fail "client"
 
 # pvserver ends when its client disconnects.
 for _ in $(seq 1 40); do
@@ -104,4 +122,4 @@ done
 if grep -E "ERR\||Segmentation|signal" "$log" > /dev/null; then
   fail "the server logged errors"
 fi
-echo "pvserver ($ranks rank(s)) and client: passed"
+echo "pvserver ($ranks rank(s), $pieces piece(s)) and client: passed"

@@ -7,8 +7,9 @@ source proxy it wrote. The plugin must be loaded first.
 screenshot_rgb(view, path) saves a 400x300 screenshot of `view` and returns its pixels as a list
 of (r, g, b) tuples.
 
-As a script (pvbatch gatun_sample.py <GatunPlugin.so> <out.gtn> [gatun.png projected.png]) it
-loads the plugin and writes the file, for tests that need a .gtn before ParaView starts; with
+As a script (pvbatch gatun_sample.py <GatunPlugin.so> <out.gtn> [gatun.png projected.png]
+[--pieces N] [--reuse]) it loads the plugin and writes the file (in N pieces; --reuse: not at
+all, the file exists), for tests that need a .gtn before ParaView starts; with
 the PNG names it also saves gatun_volume_screenshot() of the file read back as "Gatun Volume"
 and as "Volume" (the built-in session's images for the client/server test).
 """
@@ -21,7 +22,7 @@ EXPECTED_POINTS = 21 * 21 * 21
 EXPECTED_CELLS = 20 * 20 * 20 * 5
 
 
-def make_sample(path):
+def make_sample(path, pieces=1):
     wavelet = simple.Wavelet()
     tetrahedra = simple.Tetrahedralize(Input=wavelet)
     tetrahedra.UpdatePipeline()
@@ -32,6 +33,7 @@ def make_sample(path):
         raise RuntimeError("the writer factory did not choose GatunWriter for %s (got %s)"
                            % (path, writer and writer.GetXMLName()))
     writer.TryGenericCompressors = 0  # faster; the default (1) is covered by the C++ test
+    writer.NumberOfPieces = pieces
     writer.UpdatePipeline()
     del writer
     if not os.path.isfile(path) or os.path.getsize(path) == 0:
@@ -140,11 +142,24 @@ def lit_pixels(pixels, threshold=8):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) not in (3, 5):
-        sys.exit("usage: pvbatch gatun_sample.py <GatunPlugin.so> <out.gtn> [gatun.png projected.png]")
+    # --pieces N: write the file in N pieces; --reuse: render the existing file, write nothing
+    # (for runs under mpiexec, where the pipeline that makes the sample is distributed).
+    args, pieces, reuse = sys.argv[1:], 1, False
+    if "--reuse" in args:
+        args.remove("--reuse")
+        reuse = True
+    if "--pieces" in args:
+        at = args.index("--pieces")
+        pieces = int(args[at + 1])
+        del args[at:at + 2]
+    if len(args) not in (2, 4):
+        sys.exit("usage: pvbatch gatun_sample.py <GatunPlugin.so> <out.gtn> [gatun.png projected.png]"
+                 " [--pieces N] [--reuse]")
+    sys.argv[1:] = args
     simple.LoadPlugin(sys.argv[1], remote=False, ns=globals())
-    make_sample(sys.argv[2])
-    print("wrote", sys.argv[2])
+    if not reuse:
+        make_sample(sys.argv[2], pieces)
+        print("wrote", sys.argv[2], "in", pieces, "piece(s)")
     if len(sys.argv) == 5:
         mesh = simple.OpenDataFile(sys.argv[2])
         for png, representation in ((sys.argv[3], "Gatun Volume"), (sys.argv[4], "Volume")):
