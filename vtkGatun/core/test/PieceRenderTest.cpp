@@ -1,8 +1,9 @@
-// Rendering multi-piece files: pieces composited front to back in the bisection's visibility
-// order give the one-piece image (up to the rays that cross a jagged cut more than once), pieces
-// outside the view are never decoded, and a version-1 file renders exactly as renderStream.
+// Rendering multi-piece files: the pieces' ray segments composited by depth give the one-piece
+// image (also where a ray crosses a jagged cut back and forth), pieces outside the view are
+// never decoded, and a version-1 file renders exactly as renderStream.
 #include "ImageCompare.h"
 #include "RenderMeshes.h"
+#include "TestMeshes.h"
 #include "gatun/Gatun.h"
 
 #include <gtest/gtest.h>
@@ -46,8 +47,27 @@ Camera oblique(bool parallel) {
 
 } // namespace
 
+/// A warped lattice: cuts between pieces are staircases through its cells, so many rays cross
+/// from one piece to another and back.
+Mesh warpedLattice() {
+  Mesh m = latticeMesh(11, 10, 9, true);
+  // Into the unit cube, where the cameras look.
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  double* p = m.points.data<double>();
+  for (size_t i = 0; i < 3 * m.pointCount(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], p[i]);
+    hi[i % 3] = std::max(hi[i % 3], p[i]);
+  }
+  for (size_t i = 0; i < 3 * m.pointCount(); ++i) p[i] = (p[i] - lo[i % 3]) / (hi[i % 3] - lo[i % 3]);
+  m.pointData = AttributeSet{};
+  m.cellData = AttributeSet{};
+  m.fieldData.clear();
+  addPointScalar(m, "s", smoothField);
+  return m;
+}
+
 TEST(PieceRender, PiecesMatchOnePiece) {
-  const Mesh m = boxSx(12);
+  for (const Mesh& m : {boxSx(12), warpedLattice()}) {
   const std::vector<uint8_t> one = encodeIn(m, 1);
   for (uint32_t n : {2u, 8u, 27u})
     for (bool parallel : {false, true}) {
@@ -59,14 +79,14 @@ TEST(PieceRender, PiecesMatchOnePiece) {
       EXPECT_EQ(run.counters.total.raysDropped, 0u);
       EXPECT_EQ(run.counters.total.tetsDecoded, run.counters.piecesCulled ? run.counters.total.tetsDecoded : m.tetCount());
       const ImageErrors e = compareImages(run.image, ref.image);
-      std::cout << "  " << n << " pieces " << (parallel ? "parallel   " : "perspective") << " vs 1 piece: " << e.levels() << "\n";
+      std::cout << "  " << m.tetCount() << " tets, " << n << " pieces " << (parallel ? "parallel   " : "perspective") << " vs 1 piece: " << e.levels() << "\n";
       EXPECT_EQ(e.nonFinite, 0u);
       // Only rays that cross a cut back and forth (tetrahedra straddle the bisection planes)
       // composite in a slightly wrong order: a small error on a few pixels.
-      // The renderer's accuracy targets (max 1/255, RMS 0.25/255) hold across pieces too.
-      EXPECT_LE(e.maxAbsAll, 1.0 / 255) << e.levels();
-      EXPECT_LE(e.rms, 0.25 / 255) << e.levels();
+      // The same segments, composited in the same order: equal up to float rounding.
+      EXPECT_LE(e.maxAbsAll, 1e-5) << e.levels();
     }
+  }
 }
 
 TEST(PieceRender, PiecesOutsideTheViewAreNotDecoded) {

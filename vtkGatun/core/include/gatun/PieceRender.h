@@ -1,7 +1,8 @@
 // Gatun core: rendering a whole .gtn file, one piece after another. A version-1 file is one
 // piece; for a multi-piece file, the pieces the view frustum cannot see are not decoded at all
-// (partial decode), the others stream through renderStream() front to back in the bisection's
-// visibility order and their images are composited.
+// (partial decode), the others stream through renderStream() one after another, in the
+// bisection's visibility order, and their ray segments are composited by depth per pixel (exact
+// however jagged the cuts between pieces are).
 #pragma once
 #include "gatun/Pieces.h"
 #include "gatun/Render.h"
@@ -12,7 +13,7 @@
 namespace gatun {
 
 struct FileRenderOptions {
-  RenderOptions render;
+  RenderOptions render; // its `segments` is not used (renderFile keeps the pieces' own)
   /// Skip pieces whose bounding box lies outside the view frustum (off: decode every piece;
   /// the image is the same, the tests compare both).
   bool cullPieces = true;

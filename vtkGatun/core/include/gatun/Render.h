@@ -66,6 +66,18 @@ struct ScalarSelection {
   int component = 0;  // -1: magnitude
 };
 
+/// The colour of every ray segment of a render, kept apart (RenderOptions::segments): for pixel
+/// p the segments [first[p], first[p + 1]) front to back, each with the ray parameter where it
+/// enters the mesh (distance from the ray's origin) and its premultiplied RGBA. Renders of
+/// disjoint parts of one mesh (the pieces of a file) merge exactly by sorting the segments of
+/// each pixel by entry: whatever the shape of the cuts between the parts.
+struct SegmentImage {
+  int width = 0, height = 0;
+  std::vector<uint32_t> first; // width * height + 1
+  std::vector<double> entry;   // one per segment
+  std::vector<float> rgba;     // four per segment
+};
+
 struct RenderOptions {
   Integrator integrator = Integrator::Exact;
   double sampleDistance = 0; // Sampled: world units (0 = unitDistance / 4)
@@ -79,6 +91,8 @@ struct RenderOptions {
   /// Called now and then with the fraction of tetrahedra decoded and the image so far; return
   /// false to stop early (the image then holds what was composited).
   std::function<bool(double)> progress;
+  /// Also fill this with the per-segment colours (nullptr: only the composited image).
+  SegmentImage* segments = nullptr;
 };
 
 /// What a render did. Tetrahedra "touched" had at least one ray through them; "skipped" none;

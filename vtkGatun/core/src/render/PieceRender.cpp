@@ -20,11 +20,28 @@ void cameraFrame(const Camera& c, double f[3], double r[3], double u[3]) {
   cross(r, f, u);
 }
 
-/// Composites `piece` behind `acc` (premultiplied, front to back).
-void compositeBehind(const Image& piece, Image& acc) {
-  for (size_t i = 0; i < acc.rgba.size(); i += 4) {
-    const float t = 1.0f - acc.rgba[i + 3];
-    for (int k = 0; k < 4; ++k) acc.rgba[i + k] += t * piece.rgba[i + k];
+/// Composites the segments of every piece rendered, pixel by pixel in order of their entry
+/// along the ray: exact whatever the shape of the cuts between pieces (a ray may go from one
+/// piece to another and back), because the pieces' segments are disjoint parts of the ray.
+void compositeSegments(const std::vector<SegmentImage>& pieces, Image& image) {
+  struct Sample {
+    double entry;
+    const float* rgba;
+  };
+  std::vector<Sample> samples;
+  const size_t npix = size_t(image.width) * size_t(image.height);
+  for (size_t p = 0; p < npix; ++p) {
+    samples.clear();
+    for (const SegmentImage& s : pieces)
+      if (s.first.size() == npix + 1)
+        for (uint32_t k = s.first[p]; k < s.first[p + 1]; ++k) samples.push_back({s.entry[k], &s.rgba[4 * size_t(k)]});
+    std::sort(samples.begin(), samples.end(), [](const Sample& a, const Sample& b) { return a.entry < b.entry; });
+    double acc[4] = {0, 0, 0, 0};
+    for (const Sample& x : samples) {
+      const double t = 1.0 - acc[3];
+      for (int c = 0; c < 4; ++c) acc[c] += t * x.rgba[c];
+    }
+    for (int c = 0; c < 4; ++c) image.rgba[4 * p + c] = float(acc[c]);
   }
 }
 
@@ -133,6 +150,8 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
   image.width = camera.width;
   image.height = camera.height;
   image.rgba.assign(size_t(camera.width) * camera.height * 4, 0.0f);
+  std::vector<SegmentImage> segments; // of the pieces rendered, merged at the end
+  segments.reserve(order.size());
   for (size_t i = 0; i < order.size(); ++i) {
     const uint32_t p = order[i];
     if (options.cullPieces && !info.pieces.empty() && !boxMayBeVisible(camera, info.pieces[p].bounds)) {
@@ -153,14 +172,20 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
       };
     Image piece;
     RenderCounters c;
+    ro.segments = nullptr;
+    if (order.size() > 1) { // one piece: its image is the file's, as renderStream makes it
+      segments.emplace_back();
+      ro.segments = &segments.back();
+    }
     if (st) st = renderStream(stream, scalar, camera, tf, ro, piece, &c);
     if (!st) return info.pieces.empty() ? st : Status{st.code(), "piece " + std::to_string(p) + ": " + st.message()};
     if (total.piecesRendered == 0) total.total.firstPartialSeconds = c.firstPartialSeconds;
     ++total.piecesRendered;
     accumulate(c, total.total);
-    compositeBehind(piece, image);
+    if (order.size() == 1) image = std::move(piece);
     if (stopped) break;
   }
+  if (order.size() > 1) compositeSegments(segments, image);
   total.total.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (counters) *counters = total;
   return Status::ok();

@@ -294,6 +294,7 @@ void StreamingRayCaster::buildSegments(std::vector<Crossing>& cr) {
     for (size_t k = i; k + 1 < j; k += 2) {
       if (cr[k + 1].t <= 0 || cr[k].t >= lim) continue; // wholly behind the origin or beyond the limit
       Segments.push_back({cr[k].pixel, 0});
+      if (Opt.segments) SegmentEntry.push_back(cr[k].t);
       const uint32_t seg = uint32_t(Segments.size() - 1);
       uint32_t f = addRay(seg, cr[k], 1);
       uint32_t b = addRay(seg, cr[k + 1], -1);
@@ -821,12 +822,24 @@ void StreamingRayCaster::compose(Image& image) const {
   image.width = Cam.width;
   image.height = Cam.height;
   image.rgba.assign(size_t(Cam.width) * Cam.height * 4, 0.f);
+  SegmentImage* out = Opt.segments;
+  if (out) {
+    out->width = Cam.width;
+    out->height = Cam.height;
+    out->first = PixelSegments;
+    out->entry = SegmentEntry;
+    out->rgba.assign(Segments.size() * 4, 0.f);
+  }
   for (uint32_t p = 0; p + 1 < PixelSegments.size(); ++p) {
     Rgba px;
     for (uint32_t s = PixelSegments[p]; s < PixelSegments[p + 1]; ++s) {
       Rgba seg = Acc[2 * size_t(s)].get();
       seg.over(Acc[2 * size_t(s) + 1].get());
       px.over(seg);
+      if (out) {
+        float* o = &out->rgba[size_t(s) * 4];
+        o[0] = float(seg.r); o[1] = float(seg.g); o[2] = float(seg.b); o[3] = float(seg.a);
+      }
     }
     float* o = &image.rgba[size_t(p) * 4];
     o[0] = float(px.r); o[1] = float(px.g); o[2] = float(px.b); o[3] = float(px.a);

@@ -199,6 +199,7 @@ private:
   std::unique_ptr<PieceIntegrator> Integrator; // null: pieces are integrated where they are walked
   std::vector<Segment> Segments;
   std::vector<uint32_t> PixelSegments; // per pixel: first segment index; segments contiguous
+  std::vector<double> SegmentEntry;    // per segment, only for RenderOptions::segments
   std::vector<float> Limit;            // per pixel ray length (far plane or opaque depth)
   std::vector<LiveFace> Faces;
   std::vector<uint32_t> FreeFaces;
