@@ -5,6 +5,7 @@
 #include "Container.h"
 #include "PieceTable.h"
 #include "PiecedFile.h"
+#include "StatsReport.h"
 
 #include <algorithm>
 #include <cstring>
@@ -30,19 +31,6 @@ std::string pieceName(uint32_t p) { return "piece " + std::to_string(p); }
 
 Status pieceError(uint32_t p, const Status& s) { return {s.code(), pieceName(p) + ": " + s.message()}; }
 
-/// Sums the pieces' sections by name (so `gatun info` shows what the whole file spends on
-/// connectivity, geometry, ...), plus the table and the maps.
-void sumSections(const FileInfo& piece, std::vector<SectionSize>& total) {
-  for (const SectionSize& s : piece.sections) {
-    auto it = std::find_if(total.begin(), total.end(), [&](const SectionSize& t) { return t.name == s.name; });
-    if (it == total.end()) total.push_back(s);
-    else {
-      it->bytes += s.bytes;
-      if (it->method != s.method) it->method = "mixed";
-    }
-  }
-}
-
 } // namespace
 
 Status readPiecedInfo(const uint8_t* data, size_t size, FileInfo& info) {
@@ -63,7 +51,8 @@ Status readPiecedInfo(const uint8_t* data, size_t size, FileInfo& info) {
     if (p == 0) info = piece;
     boundary += piece.boundaryFaces;
     maps += f.maps[p].size;
-    sumSections(piece, sections);
+    // The pieces' sections summed by name: what the whole file spends on connectivity, ...
+    for (const SectionSize& sec : piece.sections) addSectionSize(sections, sec);
   }
   info.versionMajor = f.major;
   info.versionMinor = uint16_t(data[10] | (data[11] << 8));

@@ -8,6 +8,7 @@
 #include "PieceMap.h"
 #include "PieceSplit.h"
 #include "PieceTable.h"
+#include "StatsReport.h"
 #include "TetGeometry.h"
 
 #include <algorithm>
@@ -137,14 +138,7 @@ void addStats(const EncodeStats& piece, EncodeStats& total) {
   total.orderBytes += piece.orderBytes;
   for (int c = 0; c < kCommandKinds; ++c) total.commands[c] += piece.commands[c];
   for (int k = 0; k < 4; ++k) total.faceOrders[k] += piece.faceOrders[k];
-  for (const SectionSize& s : piece.sections) {
-    auto it = std::find_if(total.sections.begin(), total.sections.end(), [&](const SectionSize& t) { return t.name == s.name; });
-    if (it == total.sections.end()) total.sections.push_back(s);
-    else {
-      it->bytes += s.bytes;
-      if (it->method != s.method) it->method = "mixed";
-    }
-  }
+  for (const SectionSize& s : piece.sections) addSectionSize(total.sections, s);
 }
 
 } // namespace

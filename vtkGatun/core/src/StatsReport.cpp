@@ -1,5 +1,7 @@
 #include "StatsReport.h"
 
+#include <algorithm>
+
 namespace gatun {
 
 const char* commandName(Command c) {
@@ -26,6 +28,16 @@ std::string sectionName(SectionKind kind, uint32_t index, const Meta& meta) {
     case SectionKind::PieceMap: return "piece-map:" + std::to_string(index);
   }
   return "?";
+}
+
+void addSectionSize(std::vector<SectionSize>& total, const SectionSize& s) {
+  auto it = std::find_if(total.begin(), total.end(), [&](const SectionSize& t) { return t.name == s.name; });
+  if (it == total.end()) {
+    total.push_back(s);
+    return;
+  }
+  it->bytes += s.bytes;
+  if (it->method != s.method) it->method = "mixed";
 }
 
 void fillEncodeStats(const std::vector<Section>& sections, const Meta& meta, uint64_t total, EncodeStats& s) {
