@@ -69,6 +69,26 @@ Status readPiecedInfo(const uint8_t* data, size_t size, FileInfo& info) {
   return Status::ok();
 }
 
+Status openPieceStreams(const uint8_t* data, size_t size, FileInfo& layout, std::vector<PieceStreamView>& streams) {
+  PiecedFile f;
+  Status st = openPiecedFile(data, size, true, f);
+  if (!st) return st;
+  layout = FileInfo{};
+  streams.clear();
+  if (f.major != kPiecedVersionMajor) {
+    streams.push_back({data, size});
+    return Status::ok();
+  }
+  layout.versionMajor = f.major;
+  layout.points = f.table.points;
+  layout.tets = f.table.tets;
+  std::memcpy(layout.bounds, f.table.bounds, sizeof(layout.bounds));
+  for (const PieceEntry& e : f.table.pieces) layout.pieces.push_back(e.info);
+  layout.splits = f.table.splits;
+  for (const SectionView& v : f.pieces) streams.push_back({v.data, v.size});
+  return Status::ok();
+}
+
 Status pieceStream(const uint8_t* data, size_t size, uint32_t piece, const uint8_t*& begin, size_t& length) {
   PiecedFile f;
   Status st = openPiecedFile(data, size, true, f);

@@ -20,6 +20,14 @@ bool isPiecedFile(const uint8_t* data, size_t size);
 /// A mesh with no points and no cells but the arrays (the selected ones) of a version-1
 /// stream: what a process that gets no piece outputs, so every process has the same arrays.
 Status decodeLayout(const uint8_t* data, size_t size, const DecoderOptions& options, Mesh& mesh);
+/// One parse for everything a piece-by-piece consumer needs: every piece's version-1 stream
+/// (the whole file for a version-1 file) and, for a version-2 file, the table's pieces, splits,
+/// counts and bounds in `layout` (arrays and sections are left empty: readInfo() has them).
+struct PieceStreamView {
+  const uint8_t* data;
+  size_t size;
+};
+Status openPieceStreams(const uint8_t* data, size_t size, FileInfo& layout, std::vector<PieceStreamView>& streams);
 /// readInfo() of a version-2 file.
 Status readPiecedInfo(const uint8_t* data, size_t size, FileInfo& info);
 

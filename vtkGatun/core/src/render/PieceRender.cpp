@@ -1,6 +1,7 @@
 // Whole-file rendering over pieces (gatun/PieceRender.h).
 #include "gatun/PieceRender.h"
 
+#include "PiecedFile.h"
 #include "VectorMath.h"
 
 #include <algorithm>
@@ -65,11 +66,12 @@ void accumulate(const RenderCounters& c, RenderCounters& t) {
 Status scalarRange(const uint8_t* data, size_t size, const StreamOptions& arrays, bool cellData,
                    const std::vector<uint32_t>& pieces, double range[2], bool& found) {
   FileInfo info;
-  Status st = readInfo(data, size, info);
+  std::vector<PieceStreamView> streams;
+  Status st = openPieceStreams(data, size, info, streams);
   if (!st) return st;
   std::vector<uint32_t> list = pieces;
   if (list.empty())
-    for (uint32_t p = 0; p < info.pieceCount(); ++p) list.push_back(p);
+    for (uint32_t p = 0; p < streams.size(); ++p) list.push_back(p);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   auto add = [&](double v) {
     if (v == v) {
@@ -78,11 +80,9 @@ Status scalarRange(const uint8_t* data, size_t size, const StreamOptions& arrays
     }
   };
   for (uint32_t p : list) {
-    const uint8_t* begin = nullptr;
-    size_t length = 0;
+    if (p >= streams.size()) return {StatusCode::InvalidArgument, "there is no piece " + std::to_string(p)};
     TetStream stream;
-    st = pieceStream(data, size, p, begin, length);
-    if (st) st = stream.open(begin, length, arrays);
+    st = stream.open(streams[p].data, streams[p].size, arrays);
     if (!st) return st;
     StreamTet tet;
     while (stream.next(tet)) {
@@ -129,8 +129,9 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
                   const Camera& camera, const TransferFunction& tf, const FileRenderOptions& options, Image& image,
                   FileRenderCounters* counters) {
   const auto t0 = std::chrono::steady_clock::now();
-  FileInfo info;
-  Status st = readInfo(data, size, info);
+  FileInfo info; // the piece table only
+  std::vector<PieceStreamView> streams;
+  Status st = openPieceStreams(data, size, info, streams);
   if (!st) return st;
   double f[3], r[3], u[3];
   cameraFrame(camera, f, r, u);
@@ -158,11 +159,8 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
       ++total.piecesCulled;
       continue;
     }
-    const uint8_t* begin = nullptr;
-    size_t length = 0;
-    st = pieceStream(data, size, p, begin, length);
     TetStream stream;
-    if (st) st = stream.open(begin, length, arrays);
+    st = stream.open(streams[p].data, streams[p].size, arrays);
     RenderOptions ro = options.render;
     bool stopped = false;
     if (options.render.progress) // this piece's share of the whole; a "stop" ends the file too
