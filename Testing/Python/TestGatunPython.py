@@ -158,12 +158,13 @@ def compare_unordered(expected, actual, where):
           where + ": multiset of (type, oriented vertices, cell data)")
 
 
-def write(grid, path, keep_order=True):
+def write(grid, path, keep_order=True, pieces=1):
     w = vtkGatun.vtkGatunWriter()
     errors = Errors(w)
     w.SetInputData(grid)
     w.SetFileName(path)
     w.SetKeepOriginalOrder(keep_order)
+    w.SetNumberOfPieces(pieces)
     ok = w.Write()
     return ok, errors.messages
 
@@ -266,6 +267,26 @@ def main():
     out2, msgs = read(path2)
     check(not msgs, "read without order: %s" % msgs)
     compare_unordered(grid, out2, "python grid, no order")
+
+    # pieces: a multi-piece file reads back bit for bit, and two processes' shares split it
+    path3 = os.path.join(args.temp, "python_grid.pieces.gtn")
+    ok, msgs = write(grid, path3, pieces=3)
+    check(ok == 1 and not msgs, "write in 3 pieces: %s" % msgs)
+    out3, msgs = read(path3)
+    check(not msgs, "read 3 pieces: %s" % msgs)
+    compare_exact(grid, out3, "python grid, 3 pieces")
+    r = vtkGatun.vtkGatunReader()
+    r.SetFileName(path3)
+    r.UpdateInformation()
+    check(r.GetNumberOfFilePieces() == 3, "NumberOfFilePieces %d" % r.GetNumberOfFilePieces())
+    share_cells = 0
+    for rank in (0, 1):
+        r.UpdatePiece(rank, 2, 0)
+        share_cells += r.GetOutput().GetNumberOfCells()
+        check(0 < r.GetOutput().GetNumberOfCells() < grid.GetNumberOfCells(),
+              "share %d of 2 holds part of the mesh" % rank)
+    check(share_cells == grid.GetNumberOfCells(), "the two shares hold every cell once")
+    os.remove(path3)
 
     for vtu in args.vtu:
         xr = vtkXMLUnstructuredGridReader()
