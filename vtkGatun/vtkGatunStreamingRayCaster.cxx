@@ -828,9 +828,17 @@ void vtkGatunStreamingRayCaster::RenderInternal(
     vtkWarningMacro("The camera's window center, view shear and off-axis projection are not "
                     "supported and are ignored.");
   }
+  // Fewer rays than pixels when asked (or when the renderer allows little time): the engine casts
+  // a smaller image over the same view, drawn stretched over the viewport.
+  const double sampleDistance = this->ChooseImageSampleDistance(vol);
+  const int castWidth = std::max(1, static_cast<int>(std::lround(width / sampleDistance)));
+  const int castHeight = std::max(1, static_cast<int>(std::lround(height / sampleDistance)));
+  this->LastImageSampleDistance = sampleDistance;
+  this->LastImageSize[0] = castWidth;
+  this->LastImageSize[1] = castHeight;
   gatun::Camera cam;
-  cam.width = width;
-  cam.height = height;
+  cam.width = castWidth;
+  cam.height = castHeight;
   vcam->GetPosition(cam.position);
   vcam->GetFocalPoint(cam.focalPoint);
   vcam->GetViewUp(cam.viewUp);
@@ -904,19 +912,22 @@ void vtkGatunStreamingRayCaster::RenderInternal(
         *vcam->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1)
            ->Element,
         toWorld);
-      options.depthLimit.assign(z.size(), FLT_MAX);
+      options.depthLimit.assign(size_t(castWidth) * size_t(castHeight), FLT_MAX);
       bool any = false;
-      for (int j = 0; j < height; ++j)
+      for (int j = 0; j < castHeight; ++j)
       {
-        for (int i = 0; i < width; ++i)
+        for (int i = 0; i < castWidth; ++i)
         {
-          const size_t p = size_t(j) * size_t(width) + size_t(i);
-          if (!(z[p] < 1.0f))
+          // The z-buffer pixel under this ray's pixel centre (the same pixel when 1:1).
+          const int zi = std::min(width - 1, static_cast<int>((i + 0.5) * width / castWidth));
+          const int zj = std::min(height - 1, static_cast<int>((j + 0.5) * height / castHeight));
+          const float zp = z[size_t(zj) * size_t(width) + size_t(zi)];
+          if (!(zp < 1.0f))
           {
             continue; // nothing drawn there
           }
-          const double ndc[4] = { 2.0 * (i + 0.5) / width - 1.0, 2.0 * (j + 0.5) / height - 1.0,
-            2.0 * z[p] - 1.0, 1.0 };
+          const double ndc[4] = { 2.0 * (i + 0.5) / castWidth - 1.0,
+            2.0 * (j + 0.5) / castHeight - 1.0, 2.0 * zp - 1.0, 1.0 };
           double world[4];
           vtkMatrix4x4::MultiplyPoint(toWorld, ndc, world);
           if (world[3] == 0)
@@ -929,7 +940,8 @@ void vtkGatunStreamingRayCaster::RenderInternal(
           const double t = (point[0] - ray.origin[0]) * ray.direction[0] +
             (point[1] - ray.origin[1]) * ray.direction[1] +
             (point[2] - ray.origin[2]) * ray.direction[2];
-          options.depthLimit[p] = static_cast<float>(std::max(0.0, t));
+          options.depthLimit[size_t(j) * size_t(castWidth) + size_t(i)] =
+            static_cast<float>(std::max(0.0, t));
           any = true;
         }
       }
@@ -1005,24 +1017,25 @@ void vtkGatunStreamingRayCaster::RenderInternal(
   {
     return; // like VTK's mappers: an aborted frame is not shown
   }
-  if (image.width != width || image.height != height ||
-    image.rgba.size() != size_t(width) * size_t(height) * 4)
+  if (image.width != castWidth || image.height != castHeight ||
+    image.rgba.size() != size_t(castWidth) * size_t(castHeight) * 4)
   {
     vtkErrorMacro("The engine returned a " << image.width << "x" << image.height
-                                           << " image for a " << width << "x" << height
-                                           << " viewport.");
+                                           << " image for a " << castWidth << "x" << castHeight
+                                           << " cast.");
     return;
   }
-  this->DrawImage(window, image.rgba.data(), width, height, x0, y0);
+  this->DrawImage(window, image.rgba.data(), castWidth, castHeight, x0, y0, width, height);
   this->LastRenderSucceeded = 1;
 }
 
 //------------------------------------------------------------------------------
-// The premultiplied image, rounded to 8 bits, one texel per pixel over the viewport: a texture
-// of exactly the viewport's size, nearest filtering, texture coordinates 0..1 over a quad
-// that covers the viewport, so every fragment centre samples its texel's centre.
+// The premultiplied image, rounded to 8 bits, over the viewport: texture coordinates 0..1 over
+// a quad that covers the viewport. Cast 1:1 (a texture of exactly the viewport's size), nearest
+// filtering, so every fragment centre samples its texel's centre; cast smaller (image sample
+// distance > 1), linear filtering stretches it smoothly.
 void vtkGatunStreamingRayCaster::DrawImage(vtkOpenGLRenderWindow* window, const float* rgba,
-  int width, int height, int x0, int y0)
+  int width, int height, int x0, int y0, int viewportWidth, int viewportHeight)
 {
   vtkInternals& in = *this->Internals;
   const size_t n = size_t(width) * size_t(height) * 4;
@@ -1037,8 +1050,9 @@ void vtkGatunStreamingRayCaster::DrawImage(vtkOpenGLRenderWindow* window, const 
   }
   vtkTextureObject* texture = in.Texture;
   texture->SetContext(window);
-  texture->SetMinificationFilter(vtkTextureObject::Nearest);
-  texture->SetMagnificationFilter(vtkTextureObject::Nearest);
+  const bool oneToOne = width == viewportWidth && height == viewportHeight;
+  texture->SetMinificationFilter(oneToOne ? vtkTextureObject::Nearest : vtkTextureObject::Linear);
+  texture->SetMagnificationFilter(oneToOne ? vtkTextureObject::Nearest : vtkTextureObject::Linear);
   texture->SetWrapS(vtkTextureObject::ClampToEdge);
   texture->SetWrapT(vtkTextureObject::ClampToEdge);
   if (!texture->Create2DFromRaw(static_cast<unsigned int>(width),
@@ -1057,10 +1071,30 @@ void vtkGatunStreamingRayCaster::DrawImage(vtkOpenGLRenderWindow* window, const 
   state->vtkglDisable(GL_DEPTH_TEST);
   state->vtkglEnable(GL_BLEND);
   state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  state->vtkglViewport(x0, y0, width, height);
+  state->vtkglViewport(x0, y0, viewportWidth, viewportHeight);
   float tcoords[8] = { 0.f, 0.f, 1.f, 0.f, 1.f, 1.f, 0.f, 1.f };
   float verts[12] = { -1.f, -1.f, 0.f, 1.f, -1.f, 0.f, 1.f, 1.f, 0.f, -1.f, 1.f, 0.f };
   texture->CopyToFrameBuffer(tcoords, verts, nullptr, nullptr);
+}
+
+//------------------------------------------------------------------------------
+// As vtkUnstructuredGridVolumeRayCastMapper: scale the last frame's distance by the square root
+// of (time it took / time now allocated), since the cost goes with the number of rays.
+double vtkGatunStreamingRayCaster::ChooseImageSampleDistance(vtkVolume* vol) const
+{
+  if (!this->AutoAdjustSampleDistances)
+  {
+    return this->ImageSampleDistance;
+  }
+  const double lo = std::min(this->MinimumImageSampleDistance, this->MaximumImageSampleDistance);
+  const double hi = std::max(this->MinimumImageSampleDistance, this->MaximumImageSampleDistance);
+  double d = this->LastImageSampleDistance;
+  const double allocated = vol->GetAllocatedRenderTime();
+  if (this->TimeToDraw > 0 && allocated > 0)
+  {
+    d *= std::sqrt(this->TimeToDraw / allocated);
+  }
+  return std::min(hi, std::max(lo, d));
 }
 
 //------------------------------------------------------------------------------
@@ -1137,6 +1171,11 @@ void vtkGatunStreamingRayCaster::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PeakRaysInFlight: " << this->PeakRaysInFlight << "\n";
   os << indent << "PeakBytes: " << this->PeakBytes << "\n";
   os << indent << "RaysDropped: " << this->RaysDropped << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
+  os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
+  os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
+  os << indent << "LastImageSampleDistance: " << this->LastImageSampleDistance << "\n";
   os << indent << "PiecesInFrame: " << this->PiecesInFrame << "\n";
   os << indent << "PiecesRendered: " << this->PiecesRendered << "\n";
   os << indent << "PiecesCulled: " << this->PiecesCulled << "\n";

@@ -124,6 +124,41 @@ public:
 
   ///@{
   /**
+   * Rays per pixel along each axis, as in vtkUnstructuredGridVolumeRayCastMapper: the image is
+   * cast at 1/ImageSampleDistance of the viewport's size along x and y and drawn stretched over
+   * the viewport (linear filtering). Default 1: one ray through every pixel centre.
+   */
+  vtkSetClampMacro(ImageSampleDistance, double, 1.0, 32.0);
+  vtkGetMacro(ImageSampleDistance, double);
+  vtkSetClampMacro(MinimumImageSampleDistance, double, 1.0, 32.0);
+  vtkGetMacro(MinimumImageSampleDistance, double);
+  vtkSetClampMacro(MaximumImageSampleDistance, double, 1.0, 32.0);
+  vtkGetMacro(MaximumImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Adapt the image sample distance to the time the renderer allocates to the volume
+   * (vtkProp::GetAllocatedRenderTime, from the render window's desired update rate), as VTK's
+   * unstructured ray caster does: interactive renders (ParaView, vtkRenderWindowInteractor
+   * while the mouse moves) cast fewer rays, still renders one per pixel (the distance is then
+   * MinimumImageSampleDistance, default 1). Default on; off uses ImageSampleDistance.
+   */
+  vtkSetMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  vtkGetMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * The image sample distance the last render used and the size of the image it cast.
+   */
+  vtkGetMacro(LastImageSampleDistance, double);
+  vtkGetVector2Macro(LastImageSize, int);
+  ///@}
+
+  ///@{
+  /**
    * Stop the rays at opaque geometry already drawn (read from the z-buffer). Default on.
    */
   vtkSetMacro(UseDepthBuffer, vtkTypeBool);
@@ -239,6 +274,12 @@ protected:
   double SampleDistance = 0.0;
   int NumberOfThreads = 2;
   vtkTypeBool UseDepthBuffer = 1;
+  double ImageSampleDistance = 1.0;
+  double MinimumImageSampleDistance = 1.0;
+  double MaximumImageSampleDistance = 10.0;
+  vtkTypeBool AutoAdjustSampleDistances = 1;
+  double LastImageSampleDistance = 1.0;
+  int LastImageSize[2] = { 0, 0 };
 
   vtkTypeUInt64 TetsDecoded = 0;
   vtkTypeUInt64 TetsTouched = 0;
@@ -271,8 +312,9 @@ private:
   bool PrepareFrame(vtkGatunStreamingRayCasterFrame& frame);
   bool PrepareFromFile(const std::string& path, vtkGatunStreamingRayCasterFrame& frame);
   bool PrepareFromInput(vtkGatunStreamingRayCasterFrame& frame);
+  double ChooseImageSampleDistance(vtkVolume* vol) const;
   void DrawImage(vtkOpenGLRenderWindow* window, const float* rgba, int width, int height,
-    int x0, int y0);
+    int x0, int y0, int viewportWidth, int viewportHeight);
 
   class vtkInternals;
   vtkInternals* Internals;

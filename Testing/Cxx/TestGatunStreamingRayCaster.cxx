@@ -494,6 +494,60 @@ int CheckImage()
   return Failures ? 1 : 0;
 }
 
+// Image sample distance: a smaller cast stretched over the viewport, and the automatic choice
+// from the time the renderer allocates (interactive renders cast fewer rays, still ones 1:1).
+int CheckSampling()
+{
+  auto grid = TestGrid();
+  vtkNew<vtkGatunStreamingRayCaster> mapper;
+  mapper->SetInputData(grid);
+  ErrorLog log;
+  log.Watch(mapper);
+  Scene scene(mapper);
+  scene.ObliqueCamera();
+  const RGBImage background = BackgroundOf(scene);
+  scene.Window->Render();
+  const RGBImage full = Capture(scene.Window);
+  Check(mapper->GetLastImageSampleDistance() == 1.0 && mapper->GetLastImageSize()[0] == kWidth &&
+      mapper->GetLastImageSize()[1] == kHeight,
+    "a still render casts one ray per pixel (auto-adjust on by default)");
+
+  mapper->AutoAdjustSampleDistancesOff();
+  mapper->SetImageSampleDistance(2.0);
+  scene.Window->Render();
+  const RGBImage half = Capture(scene.Window);
+  MaybeSave(half, "sample-distance-2");
+  const Difference d = Compare(full, half, 24);
+  const long coveredFull = CountNonBackground(full, background);
+  const long coveredHalf = CountNonBackground(half, background);
+  std::cout << "  distance 2: cast " << mapper->GetLastImageSize()[0] << "x"
+            << mapper->GetLastImageSize()[1] << ", vs 1:1 max " << d.Max << "/255, RMS "
+            << d.Rms * 255 << "/255; covered " << coveredHalf << " vs " << coveredFull << "\n";
+  Check(mapper->GetLastImageSize()[0] == kWidth / 2 && mapper->GetLastImageSize()[1] == kHeight / 2,
+    "distance 2 casts half the width and height");
+  Check(mapper->GetLastRenderSucceeded() == 1 && d.Rms < 6.0 / 255,
+    "the stretched half-size image is close to the 1:1 image");
+  Check(std::abs(coveredHalf - coveredFull) < coveredFull / 10, "it covers the same region");
+
+  // Automatic: a renderer that allows 1 ms gets a coarser cast; a still render is 1:1 again.
+  mapper->AutoAdjustSampleDistancesOn();
+  mapper->SetMaximumImageSampleDistance(6.0);
+  scene.Window->SetDesiredUpdateRate(1000.0);
+  scene.Window->Render();
+  scene.Window->Render();
+  const double coarse = mapper->GetLastImageSampleDistance();
+  std::cout << "  interactive (1000 fps wanted): distance " << coarse << ", cast "
+            << mapper->GetLastImageSize()[0] << "x" << mapper->GetLastImageSize()[1] << "\n";
+  Check(coarse > 1.0 && coarse <= 6.0, "an interactive render casts fewer rays, at most the maximum");
+  scene.Window->SetDesiredUpdateRate(0.0001);
+  scene.Window->Render();
+  const RGBImage still = Capture(scene.Window);
+  Check(mapper->GetLastImageSampleDistance() == 1.0 && Compare(full, still, 0).Max == 0,
+    "the next still render is 1:1 and identical to the first");
+  Check(log.Messages.empty(), "no errors or warnings (" + log.All() + ")");
+  return Failures ? 1 : 0;
+}
+
 int CheckEngine()
 {
   auto grid = TestGrid();
@@ -1107,7 +1161,7 @@ int main(int argc, char* argv[])
   }
   if (Temp.empty())
   {
-    std::cerr << "usage: TestGatunStreamingRayCaster image|engine|vtk|depth|file|errors|cli "
+    std::cerr << "usage: TestGatunStreamingRayCaster image|engine|vtk|depth|sampling|file|errors|cli "
                  "--temp DIR [--gatun PATH] [--save]\n";
     return 1;
   }
@@ -1122,6 +1176,8 @@ int main(int argc, char* argv[])
     rc = CheckVTK();
   else if (check == "depth")
     rc = CheckDepth();
+  else if (check == "sampling")
+    rc = CheckSampling();
   else if (check == "file")
     rc = CheckFile();
   else if (check == "errors")
