@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 
 vtkStandardNewMacro(vtkGatunReader);
@@ -176,14 +177,21 @@ void vtkGatunReader::SelectionModified(vtkObject*, unsigned long, void* clientDa
 //------------------------------------------------------------------------------
 int vtkGatunReader::CanReadFile(const char* filename)
 {
-  std::vector<uint8_t> bytes;
-  gatun::FileInfo info;
+  // The first bytes only (magic and version), as VTK readers do: ParaView asks every reader
+  // when a file is opened, and a large file must not be read for that. A damaged .gtn file is
+  // still "ours"; reading it then reports what is wrong, naming the file.
   std::error_code ec;
-  return filename && std::filesystem::is_regular_file(filename, ec) &&
-      gatun::readFile(filename, bytes) &&
-      gatun::readInfo(bytes.data(), bytes.size(), info)
-    ? 1
-    : 0;
+  if (!filename || !std::filesystem::is_regular_file(filename, ec))
+  {
+    return 0;
+  }
+  std::ifstream in(filename, std::ios::binary);
+  uint8_t head[gatun::kHeaderProbeBytes];
+  if (!in.read(reinterpret_cast<char*>(head), sizeof(head)))
+  {
+    return 0;
+  }
+  return gatun::isGatunHeader(head, sizeof(head)) ? 1 : 0;
 }
 
 //------------------------------------------------------------------------------

@@ -72,8 +72,9 @@ public:
   ///@}
 
   /**
-   * Return 1 if `filename` is a readable .gtn file whose header, section table and metadata are
-   * valid, else 0. Does not decode the mesh.
+   * Return 1 if `filename` is a readable file that starts as a .gtn file of a version this
+   * reader reads (magic bytes and major version; only those 12 bytes are read), else 0. A
+   * damaged .gtn file gives 1: reading it reports the damage, naming the file.
    */
   int CanReadFile(const char* filename);
 

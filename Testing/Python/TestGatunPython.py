@@ -311,6 +311,27 @@ def main():
     check(len(msgs) > 0, "reading a missing file reports an error")
     check(any("does-not-exist.gtn" in m for m in msgs), "the error names the file: %s" % msgs)
     check(vtkGatun.vtkGatunReader().CanReadFile(missing) == 0, "CanReadFile(missing) == 0")
+    # CanReadFile looks at the header only: a damaged .gtn is still one (reading it then says
+    # what is wrong), another format or an unknown version is not.
+    with open(path, "rb") as f:
+        data = f.read()
+    damaged = os.path.join(args.temp, "python_damaged.gtn")
+    with open(damaged, "wb") as f:
+        f.write(data[: len(data) // 2])
+    check(vtkGatun.vtkGatunReader().CanReadFile(damaged) == 1, "CanReadFile(truncated .gtn) == 1")
+    out, msgs = read(damaged)
+    check(out.GetNumberOfCells() == 0 and any("python_damaged.gtn" in m for m in msgs),
+          "reading the truncated file reports an error naming it: %s" % msgs)
+    future = os.path.join(args.temp, "python_future.gtn")
+    with open(future, "wb") as f:
+        f.write(data[:8] + bytes([9, 0]) + data[10:])
+    check(vtkGatun.vtkGatunReader().CanReadFile(future) == 0, "CanReadFile(version 9) == 0")
+    notgtn = os.path.join(args.temp, "python_not_gtn.txt")
+    with open(notgtn, "w") as f:
+        f.write("not a mesh\n")
+    check(vtkGatun.vtkGatunReader().CanReadFile(notgtn) == 0, "CanReadFile(text file) == 0")
+    for p in (damaged, future, notgtn):
+        os.remove(p)
     hexgrid = vtkUnstructuredGrid()
     hp = vtkPoints()
     for p in [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]:

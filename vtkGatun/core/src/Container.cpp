@@ -1,4 +1,5 @@
 #include "Container.h"
+#include "gatun/Decoder.h"
 
 #include "ByteIO.h"
 #include "Checksum.h"
@@ -22,6 +23,12 @@ const char* methodName(Method m) {
 
 bool hasMagic(const uint8_t* data, size_t size) {
   return size >= sizeof(kMagic) && std::memcmp(data, kMagic, sizeof(kMagic)) == 0;
+}
+
+bool isGatunHeader(const uint8_t* head, size_t size) {
+  if (size < kHeaderProbeBytes || !hasMagic(head, size)) return false;
+  const uint16_t major = uint16_t(head[8] | (head[9] << 8));
+  return major == kVersionMajor || major == kPiecedVersionMajor;
 }
 
 // Layout: magic[8] u16 major u16 minor u32 sectionCount u32 flags(0) u32 headerCrc,

@@ -50,6 +50,12 @@ struct FileInfo {
   uint32_t pieceCount() const { return pieces.empty() ? 1u : uint32_t(pieces.size()); }
 };
 
+/// True when `head` (the first bytes of a file, at least 12) starts a .gtn file of a version
+/// this build reads: the magic bytes and a major version of 1 or 2. Cheap, for a reader's
+/// CanReadFile; readInfo() and decode() validate the rest.
+constexpr size_t kHeaderProbeBytes = 12;
+bool isGatunHeader(const uint8_t* head, size_t size);
+
 /// Read and validate the header, section table, checksums and metadata.
 Status readInfo(const uint8_t* data, size_t size, FileInfo& info);
 
