@@ -14,7 +14,6 @@ Gatun Volume render on the server succeeds, streams the file and leaves the read
 stand-in; the screenshot equals the built-in session's (reference.png, made by pvbatch) within
 1/255 per channel.
 """
-import math
 import os
 import sys
 
@@ -55,27 +54,15 @@ else:
         "expected the mesh once: %d points, %d cells" % (gatun_sample.EXPECTED_POINTS,
                                                          gatun_sample.EXPECTED_CELLS)
 
-def read_png(name):
-    from vtkmodules.vtkIOImage import vtkPNGReader
-    png = vtkPNGReader()
-    png.SetFileName(name)
-    png.Update()
-    scalars = png.GetOutput().GetPointData().GetScalars()
-    return [tuple(int(scalars.GetComponent(i, c)) for c in range(3))
-            for i in range(scalars.GetNumberOfTuples())]
-
-
 info = gatun_sample.info
 results = {}
 for representation, reference_name in (("Gatun Volume", reference_png), ("Volume", reference_pt_png)):
     name = os.path.join(scratch, "client-server-%d-%s.png" % (ranks, representation.replace(" ", "")))
     pixels, view, display = gatun_sample.gatun_volume_screenshot(reader, name, representation)
     assert gatun_sample.lit_pixels(pixels) > 0.05 * len(pixels), name + " is blank"
-    stats = gatun_sample.compare(pixels, read_png(reference_name))
-    rms = (sum(r * r for r in stats["rms"]) / 3.0) ** 0.5
-    psnr = float("inf") if rms == 0 else 20 * math.log10(255.0 / rms)
+    stats = gatun_sample.compare(pixels, gatun_sample.read_png(reference_name))
     print("%s, client/server (%d rank(s), %d piece(s)) vs built-in: %s; PSNR %.1f dB"
-          % (representation, ranks, pieces, gatun_sample.describe(stats), psnr))
+          % (representation, ranks, pieces, gatun_sample.describe(stats), gatun_sample.psnr(stats)))
     results[representation] = stats
     if representation == "Gatun Volume":
         # The reader lives on the server: its state is the server's (process 0).

@@ -48,12 +48,7 @@ reader.PointArrayStatus = ["RTData"]
 reader.UpdatePipeline()
 
 # ---- volume rendering (ParaView's standard unstructured-grid volume mapper) ------------------
-view = simple.CreateView("RenderView")
-view.ViewSize = [400, 300]
-view.OrientationAxesVisibility = 0
-if hasattr(view, "UseColorPaletteForBackground"):
-    view.UseColorPaletteForBackground = 0
-view.Background = [0.0, 0.0, 0.0]
+view = gatun_sample.black_view()
 display = simple.Show(reader, view)
 display.SetRepresentationType("Volume")
 simple.ColorBy(display, ("POINTS", "RTData"))

@@ -50,12 +50,7 @@ tetrahedra = gatun_sample.make_sample(path)
 reader = simple.OpenDataFile(path)
 assert reader is not None and reader.GetXMLName() == "GatunReader"
 
-view = simple.CreateView("RenderView")
-view.ViewSize = [400, 300]
-view.OrientationAxesVisibility = 0
-if hasattr(view, "UseColorPaletteForBackground"):
-    view.UseColorPaletteForBackground = 0
-view.Background = [0.0, 0.0, 0.0]
+view = gatun_sample.black_view()
 display = simple.Show(reader, view)
 assert "Gatun Volume" in display.Representation.Available, display.Representation.Available
 

@@ -41,19 +41,26 @@ def make_sample(path, pieces=1):
     return tetrahedra
 
 
-def screenshot_rgb(view, path):
+def read_png(path):
+    """The pixels of a PNG file as a list of (r, g, b) tuples, bottom row first."""
     from vtkmodules.vtkIOImage import vtkPNGReader
+    reader = vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    scalars = reader.GetOutput().GetPointData().GetScalars()
+    if scalars is None:
+        raise RuntimeError("cannot read " + path)
+    return [tuple(int(scalars.GetComponent(i, c)) for c in range(3))
+            for i in range(scalars.GetNumberOfTuples())]
+
+
+def screenshot_rgb(view, path):
     if os.path.exists(path):
         os.remove(path)
     simple.SaveScreenshot(path, view, ImageResolution=[400, 300])
     if not os.path.isfile(path):
         raise RuntimeError("no screenshot " + path)
-    reader = vtkPNGReader()
-    reader.SetFileName(path)
-    reader.Update()
-    scalars = reader.GetOutput().GetPointData().GetScalars()
-    return [tuple(int(scalars.GetComponent(i, c)) for c in range(3))
-            for i in range(scalars.GetNumberOfTuples())]
+    return read_png(path)
 
 
 def compare(a, b):
@@ -100,6 +107,13 @@ def as_vtk_ray_cast_displays(pixels, width, height):
     return out
 
 
+def psnr(stats):
+    """PSNR in dB of the difference compare() measured, over all three channels."""
+    import math
+    rms = (sum(r * r for r in stats["rms"]) / 3.0) ** 0.5
+    return float("inf") if rms == 0 else 20 * math.log10(255.0 / rms)
+
+
 def describe(stats):
     """One line for the test log: max / mean / RMS per channel (r, g, b), in /255."""
     return "; ".join("%s max %d mean %.3f rms %.3f" % (ch, stats["max"][c], stats["mean"][c],
@@ -107,17 +121,23 @@ def describe(stats):
                      for c, ch in enumerate("rgb"))
 
 
-def gatun_volume_screenshot(source, path, representation="Gatun Volume"):
-    """Show `source` as `representation` ("Gatun Volume", or "Volume": Projected tetra) coloured
-    by RTData in a new 400x300 view on black, from an oblique camera, and return the
-    screenshot's pixels (the scene of the client/server test, rendered the same way in every
-    session). Returns (pixels, view, display)."""
+def black_view():
+    """A new 400x300 render view on black without the orientation axes: the tests' scene."""
     view = simple.CreateView("RenderView")
     view.ViewSize = [400, 300]
     view.OrientationAxesVisibility = 0
     if hasattr(view, "UseColorPaletteForBackground"):
         view.UseColorPaletteForBackground = 0
     view.Background = [0.0, 0.0, 0.0]
+    return view
+
+
+def gatun_volume_screenshot(source, path, representation="Gatun Volume"):
+    """Show `source` as `representation` ("Gatun Volume", or "Volume": Projected tetra) coloured
+    by RTData in a new 400x300 view on black, from an oblique camera, and return the
+    screenshot's pixels (the scene of the client/server test, rendered the same way in every
+    session). Returns (pixels, view, display)."""
+    view = black_view()
     display = simple.Show(source, view)
     display.SetRepresentationType(representation)
     simple.ColorBy(display, ("POINTS", "RTData"))
