@@ -25,14 +25,6 @@ bool isPiecedFile(const uint8_t* data, size_t size) {
   return hasMagic(data, size) && size >= 10 && (data[8] | (data[9] << 8)) == kPiecedVersionMajor;
 }
 
-namespace {
-
-std::string pieceName(uint32_t p) { return "piece " + std::to_string(p); }
-
-Status pieceError(uint32_t p, const Status& s) { return {s.code(), pieceName(p) + ": " + s.message()}; }
-
-} // namespace
-
 Status readPiecedInfo(const uint8_t* data, size_t size, FileInfo& info) {
   PiecedFile f;
   Status st = openPiecedFile(data, size, true, f);

@@ -20,8 +20,6 @@ struct DecodedPiece {
   PieceIds ids;
 };
 
-std::string pieceName(uint32_t p) { return "piece " + std::to_string(p); }
-
 Status decodeOne(const PiecedFile& f, uint32_t p, const DecoderOptions& opt, DecodedPiece& out) {
   DecoderOptions inner = opt;
   inner.progress = nullptr;
@@ -29,7 +27,7 @@ Status decodeOne(const PiecedFile& f, uint32_t p, const DecoderOptions& opt, Dec
   if (isPiecedFile(f.pieces[p].data, f.pieces[p].size))
     return {StatusCode::Corrupt, pieceName(p) + " is itself a multi-piece file"};
   Status st = decode(f.pieces[p].data, f.pieces[p].size, out.mesh, inner);
-  if (!st) return {st.code(), pieceName(p) + ": " + st.message()};
+  if (!st) return pieceError(p, st);
   const PieceEntry& e = f.table.pieces[p];
   if (out.mesh.pointCount() != e.info.points || out.mesh.tetCount() != e.info.tets)
     return {StatusCode::Corrupt, pieceName(p) + " does not match its entry in the piece table"};
@@ -44,7 +42,7 @@ Status decodeOne(const PiecedFile& f, uint32_t p, const DecoderOptions& opt, Dec
   b.firstCell = e.firstCell;
   // The map's length is bounded by the piece just decoded (its counts were checked above).
   st = decodePieceMap(f.maps[p].data, f.maps[p].size, b, out.ids);
-  if (!st) return {st.code(), pieceName(p) + ": " + st.message()};
+  if (!st) return pieceError(p, st);
   return Status::ok();
 }
 

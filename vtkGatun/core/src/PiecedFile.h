@@ -4,6 +4,7 @@
 #include "PieceTable.h"
 #include "gatun/Decoder.h"
 
+#include <string>
 #include <vector>
 
 namespace gatun {
@@ -13,6 +14,13 @@ struct PiecedFile {
   PieceTable table;
   std::vector<SectionView> pieces, maps;
 };
+
+/// "piece 3", for messages about one piece.
+inline std::string pieceName(uint32_t piece) { return "piece " + std::to_string(piece); }
+/// `status` with the piece it came from in front of its message.
+inline Status pieceError(uint32_t piece, const Status& status) {
+  return {status.code(), pieceName(piece) + ": " + status.message()};
+}
 
 /// Parses a version-1 or version-2 container; for version 2 also the piece table.
 Status openPiecedFile(const uint8_t* data, size_t size, bool verifyChecksums, PiecedFile& file);

@@ -176,7 +176,7 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
       ro.segments = &segments.back();
     }
     if (st) st = renderStream(stream, scalar, camera, tf, ro, piece, &c);
-    if (!st) return info.pieces.empty() ? st : Status{st.code(), "piece " + std::to_string(p) + ": " + st.message()};
+    if (!st) return info.pieces.empty() ? st : pieceError(p, st);
     if (total.piecesRendered == 0) total.total.firstPartialSeconds = c.firstPartialSeconds;
     ++total.piecesRendered;
     accumulate(c, total.total);
