@@ -29,13 +29,14 @@ struct FileRun {
   FileRenderCounters counters;
 };
 
-FileRun render(const std::vector<uint8_t>& bytes, const Camera& cam, bool cull = true) {
+FileRun render(const std::vector<uint8_t>& bytes, const Camera& cam, bool cull = true,
+               const TransferFunction& tf = testTransferFunction(0.5)) {
   FileRun run;
   StreamOptions so;
   so.pointArrays = {"s"};
   FileRenderOptions o;
   o.cullPieces = cull;
-  const Status s = renderFile(bytes.data(), bytes.size(), so, ScalarSelection{}, cam, testTransferFunction(0.5), o,
+  const Status s = renderFile(bytes.data(), bytes.size(), so, ScalarSelection{}, cam, tf, o,
                               run.image, &run.counters);
   EXPECT_TRUE(s.isOk()) << s.message();
   return run;
@@ -81,12 +82,28 @@ TEST(PieceRender, PiecesMatchOnePiece) {
       const ImageErrors e = compareImages(run.image, ref.image);
       std::cout << "  " << m.tetCount() << " tets, " << n << " pieces " << (parallel ? "parallel   " : "perspective") << " vs 1 piece: " << e.levels() << "\n";
       EXPECT_EQ(e.nonFinite, 0u);
-      // Only rays that cross a cut back and forth (tetrahedra straddle the bisection planes)
-      // composite in a slightly wrong order: a small error on a few pixels.
       // The same segments, composited in the same order: equal up to float rounding.
       EXPECT_LE(e.maxAbsAll, 1e-5) << e.levels();
     }
   }
+}
+
+/// The counters of a multi-piece render are the sums over its pieces (peaks: the largest).
+TEST(PieceRender, CountersSumOverPieces) {
+  const Mesh m = boxSx(8);
+  TransferFunction tf = testTransferFunction(0.5);
+  tf.opacityX = {0, 0.45, 1}; // s = x: the tetrahedra with x <= 0.45 are transparent
+  tf.opacity = {0, 0, 0.8};
+  const Camera cam = oblique(false);
+  const FileRun one = render(encodeIn(m, 1), cam, false, tf), four = render(encodeIn(m, 4), cam, false, tf);
+  const RenderCounters& a = one.counters.total;
+  const RenderCounters& b = four.counters.total;
+  EXPECT_GT(a.tetsTransparent, 0u);
+  EXPECT_LT(a.tetsTransparent, m.tetCount());
+  EXPECT_EQ(b.tetsTransparent, a.tetsTransparent);
+  EXPECT_EQ(b.tetsDecoded, a.tetsDecoded);
+  EXPECT_EQ(b.tetsTouched + b.tetsSkipped, m.tetCount());
+  EXPECT_EQ(b.raysDropped, 0u);
 }
 
 TEST(PieceRender, PiecesOutsideTheViewAreNotDecoded) {

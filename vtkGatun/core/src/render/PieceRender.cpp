@@ -52,6 +52,7 @@ void accumulate(const RenderCounters& c, RenderCounters& t) {
   t.tetsSkipped += c.tetsSkipped;
   t.tetsFreedAtOnce += c.tetsFreedAtOnce;
   t.tetsForced += c.tetsForced;
+  t.tetsTransparent += c.tetsTransparent;
   t.peakLiveTets = std::max(t.peakLiveTets, c.peakLiveTets);
   t.peakLiveFaces = std::max(t.peakLiveFaces, c.peakLiveFaces);
   t.peakRaysInFlight = std::max(t.peakRaysInFlight, c.peakRaysInFlight);
