@@ -287,7 +287,7 @@ gatun_add_test(gatun.example.demo
 # Run by hand: Testing/Benchmarks/run_benchmark.sh BUILD_DIR (or build/bin/gatun_benchmark).
 # ctest runs only a smoke run on two small meshes (label benchmark-smoke); the full benchmark is a
 # ctest test only with -DGATUN_BENCHMARK_TEST=ON (label benchmark), never in the default run.
-add_executable(gatun_benchmark Benchmarks/GatunBenchmark.cxx)
+add_executable(gatun_benchmark Benchmarks/GatunBenchmark.cxx Benchmarks/ChildProcess.cxx)
 target_link_libraries(gatun_benchmark PRIVATE gatunTestDriverSupport gatun_core)
 target_compile_definitions(gatun_benchmark PRIVATE
   GATUN_DEFAULT_COMBUSTOR_DIR="${GATUN_COMBUSTOR_DIR}")
@@ -365,6 +365,7 @@ set_tests_properties(${_gatun_render_tests} PROPERTIES RESOURCE_LOCK gatun_xvfb)
 # run (curv_small_f32 at 128^2, --check: the figures are there and sane; no speed asserted).
 add_executable(gatun_render_benchmark
   Benchmarks/RenderBenchmark.cxx
+  Benchmarks/ChildProcess.cxx
   "${CMAKE_SOURCE_DIR}/vtkGatun/core/test/ReferenceRenderer.cpp")
 target_include_directories(gatun_render_benchmark PRIVATE "${CMAKE_SOURCE_DIR}/vtkGatun/core/test")
 target_link_libraries(gatun_render_benchmark PRIVATE

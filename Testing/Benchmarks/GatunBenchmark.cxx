@@ -16,6 +16,7 @@
 // high-water mark into a vfork/posix_spawn child across exec, so it would report the parent.
 // Times are the best of N repetitions within the child, single thread.
 // Nothing here asserts: the targets are printed next to the figures.
+#include "ChildProcess.h"
 #include "GatunTestUtilities.h"
 #include "MeshGenerators.h"
 
@@ -37,21 +38,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <fcntl.h>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <map>
 #include <sstream>
-#include <spawn.h>
 #include <string>
-#include <sys/resource.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <vector>
 
-extern char** environ;
 using namespace gatuntest;
 using Clock = std::chrono::steady_clock;
 
@@ -182,7 +177,7 @@ struct ChildResult
   bool Ok = false;
   double Seconds = 0;  // best of the repetitions
   double Tets = 0;     // tetrahedra produced
-  double PeakMiB = 0;  // ru_maxrss of the child
+  double PeakMiB = 0;  // VmHWM of the child
   std::string Error;
 };
 
@@ -191,42 +186,9 @@ ChildResult Measure(const std::string& self, const std::string& mode, const std:
   int repeat)
 {
   ChildResult r;
-  int fds[2];
-  if (pipe(fds) != 0)
-  {
-    r.Error = "pipe failed";
-    return r;
-  }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
-  posix_spawn_file_actions_addclose(&actions, fds[0]);
-  const std::string rep = std::to_string(repeat);
-  std::vector<char*> argv = { const_cast<char*>(self.c_str()), const_cast<char*>("--child"),
-    const_cast<char*>(mode.c_str()), const_cast<char*>(file.c_str()),
-    const_cast<char*>(rep.c_str()), nullptr };
-  pid_t pid;
-  // posix_spawn (vfork-like in glibc) gives the child no copy of our address space, so its
-  // ru_maxrss starts from nothing rather than from this (large) process.
-  const int rc = posix_spawn(&pid, self.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
-  if (rc != 0)
-  {
-    close(fds[0]);
-    r.Error = "posix_spawn failed";
-    return r;
-  }
-  std::string out;
-  char buf[4096];
-  ssize_t n;
-  while ((n = read(fds[0], buf, sizeof buf)) > 0)
-    out.append(buf, size_t(n));
-  close(fds[0]);
-  int status = 0;
-  struct rusage ru;
-  std::memset(&ru, 0, sizeof ru);
-  wait4(pid, &status, 0, &ru);
+  const ChildRun run = RunChild({ self, "--child", mode, file, std::to_string(repeat) });
+  r.Error = run.Error; // empty if it was started
+  const std::string& out = run.Output;
   std::istringstream in(out);
   std::string word;
   while (in >> word)
@@ -240,25 +202,10 @@ ChildResult Measure(const std::string& self, const std::string& mode, const std:
     else if (word.rfind("error=", 0) == 0)
       r.Error = out.substr(out.find("error=") + 6);
   }
-  r.Ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && r.Error.empty();
+  r.Ok = run.ExitedZero && r.Error.empty();
   if (!r.Ok && r.Error.empty())
-    r.Error = "child exited abnormally (status " + std::to_string(status) + ")";
+    r.Error = "child exited abnormally (status " + std::to_string(run.Status) + ")";
   return r;
-}
-
-/// VmHWM of this process in KiB (the peak resident set of its address space).
-long HighWaterKiB()
-{
-  FILE* f = std::fopen("/proc/self/status", "r");
-  if (!f)
-    return -1;
-  char line[256];
-  long kib = -1;
-  while (std::fgets(line, sizeof line, f))
-    if (std::strncmp(line, "VmHWM:", 6) == 0)
-      kib = std::atol(line + 6);
-  std::fclose(f);
-  return kib;
 }
 
 int Child(const std::string& mode, const std::string& file, int repeat)
@@ -477,15 +424,12 @@ int main(int argc, char* argv[])
       combustor = GATUN_DEFAULT_COMBUSTOR_DIR;
   }
   ::mkdir(temp.c_str(), 0755);
-  char selfPath[4096];
-  const ssize_t len = readlink("/proc/self/exe", selfPath, sizeof selfPath - 1);
-  if (len <= 0)
+  const std::string self = SelfPath();
+  if (self.empty())
   {
     std::cerr << "cannot find /proc/self/exe\n";
     return 1;
   }
-  selfPath[len] = 0;
-  const std::string self = selfPath;
 
   struct Input
   {

@@ -29,6 +29,7 @@
 // bits, on a fixed lattice of about N sample pixels, counted over those the mesh covers.
 // --chart: time versus error of the integrators on one mesh and size, as a PNG (log-log).
 // Nothing here asserts anything about speed: the targets are printed beside the figures.
+#include "ChildProcess.h"
 #include "GatunTestUtilities.h"
 #include "MeshGenerators.h"
 #include "ReferenceRenderer.h"
@@ -75,23 +76,23 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
-#include <spawn.h>
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
 #include <vector>
 
-extern char** environ;
 using Clock = std::chrono::steady_clock;
+using gatuntest::ChildRun;
+using gatuntest::HighWaterKiB;
+using gatuntest::RunChild;
+using gatuntest::SelfPath;
 
 namespace
 {
@@ -105,27 +106,6 @@ std::string Fmt(double v, int precision = 2)
   std::ostringstream s;
   s << std::fixed << std::setprecision(precision) << v;
   return s.str();
-}
-
-/// VmHWM of this process in KiB (the peak resident set of its address space).
-long HighWaterKiB()
-{
-  FILE* f = std::fopen("/proc/self/status", "r");
-  if (!f)
-  {
-    return -1;
-  }
-  char line[256];
-  long kib = -1;
-  while (std::fgets(line, sizeof line, f))
-  {
-    if (std::strncmp(line, "VmHWM:", 6) == 0)
-    {
-      kib = std::atol(line + 6);
-    }
-  }
-  std::fclose(f);
-  return kib;
 }
 
 // ------------------------------------------------------------------ what every child renders
@@ -537,57 +517,18 @@ struct Result
   }
 };
 
-std::string Self()
-{
-  char path[4096];
-  const ssize_t len = readlink("/proc/self/exe", path, sizeof path - 1);
-  path[std::max<ssize_t>(0, len)] = 0;
-  return path;
-}
-
 Result Spawn(const Job& job)
 {
   Result r;
-  int fds[2];
-  if (pipe(fds) != 0)
-  {
-    r.Error = "pipe failed";
-    return r;
-  }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
-  posix_spawn_file_actions_addclose(&actions, fds[0]);
-  const std::string self = Self();
   std::vector<std::string> words = job.Words();
-  words.insert(words.begin(), { self, "--child" });
-  std::vector<char*> argv;
-  for (std::string& w : words)
+  words.insert(words.begin(), { SelfPath(), "--child" });
+  const ChildRun run = RunChild(words);
+  if (!run.Started)
   {
-    argv.push_back(&w[0]);
-  }
-  argv.push_back(nullptr);
-  pid_t pid;
-  // posix_spawn gives the child no copy of this (large) process, so its VmHWM is its own.
-  const int rc = posix_spawn(&pid, self.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
-  if (rc != 0)
-  {
-    close(fds[0]);
-    r.Error = "posix_spawn failed";
+    r.Error = run.Error;
     return r;
   }
-  std::string out;
-  char buf[4096];
-  ssize_t n;
-  while ((n = read(fds[0], buf, sizeof buf)) > 0)
-  {
-    out.append(buf, size_t(n));
-  }
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const std::string& out = run.Output;
   std::istringstream in(out);
   std::string word;
   while (in >> word)
@@ -598,10 +539,10 @@ Result Spawn(const Job& job)
       r.Values[word.substr(0, eq)] = word.substr(eq + 1);
     }
   }
-  r.Ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && r.Values.count("hwm_kib");
+  r.Ok = run.ExitedZero && r.Values.count("hwm_kib");
   if (!r.Ok)
   {
-    r.Error = "child failed (status " + std::to_string(status) + "): " + out;
+    r.Error = "child failed (status " + std::to_string(run.Status) + "): " + out;
   }
   if (r.Ok && job.Mode != "baseline")
   {
