@@ -317,7 +317,7 @@ else()
 endif()
 add_executable(TestGatunStreamingRayCaster Cxx/TestGatunStreamingRayCaster.cxx)
 target_link_libraries(TestGatunStreamingRayCaster PRIVATE
-  gatunTestSupport Gatun::vtkGatun gatun_core VTK::CommonTransforms VTK::FiltersGeneral
+  gatunTestDriverSupport gatun_core VTK::CommonTransforms VTK::FiltersGeneral
   VTK::FiltersSources VTK::IOImage
   VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2)
 target_compile_options(TestGatunStreamingRayCaster PRIVATE -Wall -Wextra)
@@ -347,7 +347,7 @@ list(APPEND _gatun_render_tests gatun.example.render.cxx gatun.example.render.py
 # caster streaming the file it names (ParaView's "Gatun Volume" relies on both).
 add_executable(TestGatunReaderStreaming Cxx/TestGatunReaderStreaming.cxx)
 target_link_libraries(TestGatunReaderStreaming PRIVATE
-  gatunTestSupport Gatun::vtkGatun VTK::FiltersCore VTK::RenderingCore VTK::RenderingOpenGL2
+  gatunTestDriverSupport VTK::FiltersCore VTK::RenderingCore VTK::RenderingOpenGL2
   VTK::RenderingVolume VTK::RenderingVolumeOpenGL2)
 target_compile_options(TestGatunReaderStreaming PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS TestGatunReaderStreaming

@@ -2,14 +2,85 @@
 
 #include "MeshGenerators.h"
 
+#include <vtkCommand.h>
 #include <vtkGatunReader.h>
 #include <vtkGatunWriter.h>
+#include <vtkObject.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <iostream>
 #include <sys/stat.h>
 
 namespace gatuntest
 {
+
+namespace
+{
+int Failures = 0;
+bool EveryCheck = false;
+}
+
+bool Check(bool ok, const std::string& what)
+{
+  Failures += ok ? 0 : 1;
+  if (EveryCheck)
+  {
+    std::cout << (ok ? "  ok:   " : "  FAIL: ") << what << "\n";
+  }
+  else if (!ok)
+  {
+    std::cerr << "FAIL: " << what << "\n";
+  }
+  return ok;
+}
+
+int CheckFailures()
+{
+  return Failures;
+}
+
+void PrintEveryCheck()
+{
+  EveryCheck = true;
+}
+
+ErrorLog::ErrorLog()
+{
+  Command->SetClientData(this);
+  Command->SetCallback([](vtkObject*, unsigned long, void* self, void* data) {
+    if (self)
+    {
+      static_cast<ErrorLog*>(self)->Messages.push_back(data ? static_cast<const char*>(data) : "");
+    }
+  });
+}
+
+ErrorLog::~ErrorLog()
+{
+  // The watched objects hold the command and may outlive the log.
+  Command->SetClientData(nullptr);
+}
+
+void ErrorLog::Watch(vtkObject* o)
+{
+  o->AddObserver(vtkCommand::ErrorEvent, Command);
+}
+
+void ErrorLog::WatchWithWarnings(vtkObject* o)
+{
+  o->AddObserver(vtkCommand::ErrorEvent, Command);
+  o->AddObserver(vtkCommand::WarningEvent, Command);
+}
+
+std::string ErrorLog::All() const
+{
+  std::string s;
+  for (const std::string& m : Messages)
+  {
+    s += m + " | ";
+  }
+  return s;
+}
 
 long long FileSize(const std::string& path)
 {

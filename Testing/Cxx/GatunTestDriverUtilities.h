@@ -3,14 +3,48 @@
 
 #include "GatunTestUtilities.h"
 
+#include <vtkCallbackCommand.h>
+#include <vtkNew.h>
 #include <vtkSmartPointer.h>
 
 #include <string>
+#include <vector>
 
+class vtkObject;
 class vtkUnstructuredGrid;
 
 namespace gatuntest
 {
+
+/// One assertion of a test driver. A failed one is counted (CheckFailures()) and printed as
+/// "FAIL: what" on stderr; after PrintEveryCheck(), every check is printed on stdout as
+/// "  ok:   what" or "  FAIL: what". Returns ok.
+bool Check(bool ok, const std::string& what);
+
+/// How many Check()s have failed so far in this process.
+int CheckFailures();
+
+/// From now on Check() prints the checks that pass too, all on stdout (the rendering drivers).
+void PrintEveryCheck();
+
+/// Collects the messages of the errors (and with WatchWithWarnings, the warnings) that the
+/// watched objects report through their events (once it is gone, they are no longer collected).
+class ErrorLog
+{
+public:
+  std::vector<std::string> Messages;
+
+  ErrorLog();
+  ~ErrorLog();
+  ErrorLog(const ErrorLog&) = delete;
+  ErrorLog& operator=(const ErrorLog&) = delete;
+  void Watch(vtkObject* o);             // vtkCommand::ErrorEvent
+  void WatchWithWarnings(vtkObject* o); // ErrorEvent and WarningEvent
+  std::string All() const;              // the messages, each followed by " | "
+
+private:
+  vtkNew<vtkCallbackCommand> Command;
+};
 
 struct WriteOptions
 {

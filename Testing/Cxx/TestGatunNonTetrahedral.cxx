@@ -39,16 +39,6 @@ using namespace gatuntest;
 
 namespace
 {
-int failures = 0;
-void Check(bool ok, const std::string& what)
-{
-  if (!ok)
-  {
-    std::cerr << "FAIL: " << what << "\n";
-    ++failures;
-  }
-}
-
 std::string Slurp(const std::string& path)
 {
   std::ifstream in(path, std::ios::binary);
@@ -113,7 +103,7 @@ int Refuse(vtkUnstructuredGrid* input, const std::string& gtn)
   Check(!PathExists(gtn + ".tmp"), "no temporary file left behind");
   Check(Slurp(gtn) == olderBytes, "the older file at the same path is untouched");
   std::remove(gtn.c_str());
-  return failures ? 1 : 0;
+  return CheckFailures() ? 1 : 0;
 }
 
 int Tetrahedralize(vtkUnstructuredGrid* input, const std::string& gtn)
@@ -143,7 +133,7 @@ int Tetrahedralize(vtkUnstructuredGrid* input, const std::string& gtn)
     const std::string d = CompareExact(input, out);
     Check(d.empty(), "a tetrahedral grid is written unchanged: " + d);
     std::remove(gtn.c_str());
-    return failures ? 1 : 0;
+    return CheckFailures() ? 1 : 0;
   }
   std::cout << input->GetNumberOfCells() << " input cells -> " << out->GetNumberOfCells()
             << " tetrahedra, " << input->GetNumberOfPoints() << " -> " << out->GetNumberOfPoints()
@@ -243,9 +233,9 @@ int Tetrahedralize(vtkUnstructuredGrid* input, const std::string& gtn)
     Check(pieces[c] >= minimum, "input cell " + std::to_string(c) + " is split into at least " +
         std::to_string(minimum) + " tetrahedra (got " + std::to_string(pieces[c]) + ")");
   }
-  if (failures == 0)
+  if (CheckFailures() == 0)
     std::remove(gtn.c_str());
-  return failures ? 1 : 0;
+  return CheckFailures() ? 1 : 0;
 }
 } // namespace
 

@@ -14,17 +14,16 @@
 //   grid without the marker is still encoded and rendered as before;
 // - a stand-in naming a missing file is an error naming it, not a crash.
 // Needs X (run under xvfb-run). Exit status 0 pass, 1 fail.
+#include "GatunTestDriverUtilities.h"
 #include "MeshGenerators.h"
 
 #include "vtkGatunReader.h"
 #include "vtkGatunStreamingRayCaster.h"
 #include "vtkGatunWriter.h"
 
-#include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellData.h>
 #include <vtkColorTransferFunction.h>
-#include <vtkCommand.h>
 #include <vtkFieldData.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
@@ -53,39 +52,9 @@
 #include <string>
 #include <vector>
 
-namespace
-{
-int Failures = 0;
-void Check(bool ok, const std::string& what)
-{
-  std::cout << (ok ? "  ok:   " : "  FAIL: ") << what << "\n";
-  Failures += ok ? 0 : 1;
-}
-
-// Collects the errors an object reports.
-struct ErrorLog
-{
-  std::vector<std::string> Messages;
-  vtkNew<vtkCallbackCommand> Command;
-  ErrorLog()
-  {
-    Command->SetClientData(this);
-    Command->SetCallback([](vtkObject*, unsigned long, void* self, void* data) {
-      static_cast<ErrorLog*>(self)->Messages.push_back(data ? static_cast<const char*>(data) : "");
-    });
-  }
-  void Watch(vtkObject* o) { o->AddObserver(vtkCommand::ErrorEvent, Command); }
-  std::string All() const
-  {
-    std::string s;
-    for (const std::string& m : Messages)
-    {
-      s += m + " | ";
-    }
-    return s;
-  }
-};
-} // namespace
+using gatuntest::Check;
+using gatuntest::CheckFailures;
+using gatuntest::ErrorLog;
 
 // A consumer that asks its input for the streaming-only stand-in (or the mesh), as ParaView's
 // "Gatun Volume" representation does, and passes the data on.
@@ -363,6 +332,7 @@ int Run(const std::string& temp)
 
 int main(int argc, char* argv[])
 {
+  gatuntest::PrintEveryCheck();
   std::string temp;
   for (int i = 1; i + 1 < argc; ++i)
   {
@@ -377,6 +347,6 @@ int main(int argc, char* argv[])
     return 1;
   }
   const int rc = Run(temp);
-  std::cout << (rc == 0 && Failures == 0 ? "PASS" : "FAIL") << "\n";
-  return rc == 0 && Failures == 0 ? 0 : 1;
+  std::cout << (rc == 0 && CheckFailures() == 0 ? "PASS" : "FAIL") << "\n";
+  return rc == 0 && CheckFailures() == 0 ? 0 : 1;
 }

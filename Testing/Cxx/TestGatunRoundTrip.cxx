@@ -39,17 +39,6 @@ using namespace gatuntest;
 
 namespace
 {
-int failures = 0;
-
-void Check(bool ok, const std::string& what)
-{
-  if (!ok)
-  {
-    std::cerr << "FAIL: " << what << "\n";
-    ++failures;
-  }
-}
-
 std::vector<char> Slurp(const std::string& path)
 {
   std::ifstream in(path, std::ios::binary);
@@ -324,12 +313,12 @@ int main(int argc, char* argv[])
           "' disabled: the rest is unchanged and it is absent: " + d);
     }
   }
-  if (failures == 0)
+  if (CheckFailures() == 0)
   {
     std::remove(gtn.c_str());
     std::cout << "PASS\n";
     return 0;
   }
-  std::cerr << failures << " check(s) failed; the file is kept: " << gtn << "\n";
+  std::cerr << CheckFailures() << " check(s) failed; the file is kept: " << gtn << "\n";
   return 1;
 }

@@ -22,6 +22,7 @@
 //   cli      `gatun render` writes PNGs of the requested size (read back with vtkPNGReader)
 //            that are not blank; --alpha gives RGBA; a bad file gives exit status 2
 // Exit status 0 pass, 1 fail.
+#include "GatunTestDriverUtilities.h"
 #include "MeshGenerators.h"
 
 #include "vtkGatunReader.h"
@@ -76,45 +77,14 @@
 
 #include <sys/wait.h>
 
+using gatuntest::Check;
+using gatuntest::CheckFailures;
+using gatuntest::ErrorLog;
+
 namespace
 {
 constexpr int kWidth = 240, kHeight = 180;
 const double kBackground[3] = { 0.1, 0.2, 0.3 };
-
-int Failures = 0;
-void Check(bool ok, const std::string& what)
-{
-  std::cout << (ok ? "  ok:   " : "  FAIL: ") << what << "\n";
-  Failures += ok ? 0 : 1;
-}
-
-// ---- VTK error capture ---------------------------------------------------------------------
-struct ErrorLog
-{
-  std::vector<std::string> Messages;
-  vtkNew<vtkCallbackCommand> Command;
-  ErrorLog()
-  {
-    Command->SetClientData(this);
-    Command->SetCallback([](vtkObject*, unsigned long, void* self, void* data) {
-      static_cast<ErrorLog*>(self)->Messages.push_back(data ? static_cast<const char*>(data) : "");
-    });
-  }
-  void Watch(vtkObject* o)
-  {
-    o->AddObserver(vtkCommand::ErrorEvent, Command);
-    o->AddObserver(vtkCommand::WarningEvent, Command);
-  }
-  std::string All() const
-  {
-    std::string s;
-    for (const std::string& m : Messages)
-    {
-      s += m + " | ";
-    }
-    return s;
-  }
-};
 
 // ---- the scene -------------------------------------------------------------------------------
 vtkSmartPointer<vtkUnstructuredGrid> TestGrid()
@@ -404,7 +374,7 @@ int CheckImage()
   vtkNew<vtkGatunStreamingRayCaster> mapper;
   mapper->SetInputData(grid);
   ErrorLog log;
-  log.Watch(mapper);
+  log.WatchWithWarnings(mapper);
   int progress = 0, starts = 0, ends = 0;
   double lastFraction = -1;
   bool monotone = true;
@@ -491,7 +461,7 @@ int CheckImage()
   const Difference ds = Compare(image, sampled, 3);
   std::cout << "  sampled vs exact: max " << ds.Max << "/255, RMS " << ds.Rms * 255 << "/255\n";
   Check(mapper->GetLastRenderSucceeded() && ds.Rms < 2.0 / 255, "sampled is close to exact");
-  return Failures ? 1 : 0;
+  return CheckFailures() ? 1 : 0;
 }
 
 // Image sample distance: a smaller cast stretched over the viewport, and the automatic choice
@@ -502,7 +472,7 @@ int CheckSampling()
   vtkNew<vtkGatunStreamingRayCaster> mapper;
   mapper->SetInputData(grid);
   ErrorLog log;
-  log.Watch(mapper);
+  log.WatchWithWarnings(mapper);
   Scene scene(mapper);
   scene.ObliqueCamera();
   const RGBImage background = BackgroundOf(scene);
@@ -545,7 +515,7 @@ int CheckSampling()
   Check(mapper->GetLastImageSampleDistance() == 1.0 && Compare(full, still, 0).Max == 0,
     "the next still render is 1:1 and identical to the first");
   Check(log.Messages.empty(), "no errors or warnings (" + log.All() + ")");
-  return Failures ? 1 : 0;
+  return CheckFailures() ? 1 : 0;
 }
 
 int CheckEngine()
@@ -640,7 +610,7 @@ int CheckEngine()
     Check(d.Max <= 1 && CountNonBackground(shown, background) > 1000,
       std::string(names[view]) + ": the mapper's pixels are the engine's within 1/255");
   }
-  return Failures ? 1 : 0;
+  return CheckFailures() ? 1 : 0;
 }
 
 int CheckVTK()
@@ -691,7 +661,7 @@ int CheckVTK()
             << dc.Rms * 255 << "/255, " << dc.Over << " channels off by more than 8\n";
   Check(CountNonBackground(bc, background) > 1000 && dc.Rms < 12.0 / 255,
     "cell scalars: RMS difference below 12/255");
-  return Failures ? 1 : 0;
+  return CheckFailures() ? 1 : 0;
 }
 
 // Pixels of the sphere (differing from the background) whose 8 neighbours are too: away from
@@ -869,7 +839,7 @@ int CheckDepth()
     Check(inFront.Over > 100, "the volume in front of the sphere shows (control)");
     Check(d.Max <= 2, "depth from the z-buffer matches analytic depth within 2/255");
   }
-  return Failures ? 1 : 0;
+  return CheckFailures() ? 1 : 0;
 }
 
 int CheckFile()
@@ -894,7 +864,7 @@ int CheckFile()
   vtkNew<vtkGatunStreamingRayCaster> fromFile;
   fromFile->SetFileName(gtn.c_str());
   ErrorLog log;
-  log.Watch(fromFile);
+  log.WatchWithWarnings(fromFile);
   double bounds[6], expected[6];
   fromFile->GetBounds(bounds);
   grid->GetBounds(expected);
@@ -962,14 +932,14 @@ int CheckFile()
   Check(fromFile->ComputeScalarRange(pointRange) == 1 && std::abs(pointRange[0] - grid->GetPointData()->GetScalars()->GetRange()[0]) < 1e-6 &&
       std::abs(pointRange[1] - grid->GetPointData()->GetScalars()->GetRange()[1]) < 1e-6,
     "ComputeScalarRange of the default point array equals the grid's range");
-  return Failures ? 1 : 0;
+  return CheckFailures() ? 1 : 0;
 }
 
 int CheckErrors()
 {
   vtkNew<vtkGatunStreamingRayCaster> mapper;
   ErrorLog log;
-  log.Watch(mapper);
+  log.WatchWithWarnings(mapper);
   Scene scene(mapper);
   scene.Renderer->GetActiveCamera()->SetPosition(0, 0, 10);
   auto renderWith = [&](const std::string& what) {
@@ -1039,7 +1009,7 @@ int CheckErrors()
   scene.Renderer->ResetCamera();
   e = renderWith("good input again");
   Check(mapper->GetLastRenderSucceeded() && e.empty(), "a good input renders after the errors");
-  return Failures ? 1 : 0;
+  return CheckFailures() ? 1 : 0;
 }
 
 int RunCommand(const std::string& command)
@@ -1132,12 +1102,13 @@ int CheckCLI(const std::string& gatun)
     "an unknown array exits 2");
   Check(RunCommand("'" + gatun + "' render '" + gtn + "' '" + png + "' --size 0 5 2>/dev/null") == 2,
     "a bad size exits 2");
-  return Failures ? 1 : 0;
+  return CheckFailures() ? 1 : 0;
 }
 } // namespace
 
 int main(int argc, char* argv[])
 {
+  gatuntest::PrintEveryCheck();
   std::string check, gatun;
   for (int i = 1; i < argc; ++i)
   {
@@ -1186,6 +1157,6 @@ int main(int argc, char* argv[])
     rc = CheckCLI(gatun);
   else
     std::cerr << "unknown check '" << check << "'\n";
-  std::cout << (rc == 0 && Failures == 0 ? "PASS" : "FAIL") << "\n";
-  return rc == 0 && Failures == 0 ? 0 : 1;
+  std::cout << (rc == 0 && CheckFailures() == 0 ? "PASS" : "FAIL") << "\n";
+  return rc == 0 && CheckFailures() == 0 ? 0 : 1;
 }
