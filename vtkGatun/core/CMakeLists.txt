@@ -35,6 +35,7 @@ add_library(gatun_core STATIC
   src/render/Camera.cpp
   src/render/TransferFunction.cpp
   src/render/Optics.cpp
+  src/render/TileCaster.cpp
   src/render/StreamingRayCaster.cpp
   src/render/PieceRender.cpp
 )

@@ -135,13 +135,12 @@ FaceOutcome TetCutBorder::touch(uint32_t a, uint32_t b, uint32_t c, uint32_t tet
   sort3(a, b, c);
   uint32_t id = findOpen(a, b, c);
   if (id != kNoTet) {
-    FaceOutcome o{true, Faces[id].boundary, Faces[id].creator};
+    FaceOutcome o{true, Faces[id].boundary, Faces[id].creator, id};
     close(id);
     return o;
   }
   const uint32_t v[3] = {a, b, c};
-  newFace(v, tet, opposite, false);
-  return {false, false, kNoTet};
+  return {false, false, kNoTet, newFace(v, tet, opposite, false)};
 }
 
 void TetCutBorder::attach(uint32_t face, uint32_t apex, uint32_t tet, FaceOutcome outcome[3]) {

@@ -46,6 +46,7 @@ struct FaceOutcome {
   bool wasOpen;     // matched an open face (closed it now)
   bool boundary;    // ... which was a boundary face
   uint32_t creator; // its creator tetrahedron or boundary index (when wasOpen)
+  uint32_t slot;    // the face's slot: the one it was closed from, or the new open face's
 };
 
 class TetCutBorder {

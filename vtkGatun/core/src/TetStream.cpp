@@ -285,8 +285,8 @@ bool TetStream::Impl::decodeSurface() {
 
 namespace {
 inline FaceLink linkOf(const FaceOutcome& o) {
-  if (!o.wasOpen) return {FaceKind::Later, 0};
-  return {o.boundary ? FaceKind::Boundary : FaceKind::Earlier, o.creator};
+  if (!o.wasOpen) return {FaceKind::Later, 0, o.slot};
+  return {o.boundary ? FaceKind::Boundary : FaceKind::Earlier, o.creator, o.slot};
 }
 } // namespace
 
@@ -379,7 +379,7 @@ bool TetStream::Impl::peelStep(StreamTet& tet, bool& emitted) {
   Tcb.attach(f, v, uint32_t(Emitted), outc);
   const uint32_t c[4] = {F.v[0], F.v[1], F.v[2], v};
   const FaceLink links[4] = {linkOf(outc[0]), linkOf(outc[1]), linkOf(outc[2]),
-                             {F.boundary ? FaceKind::Boundary : FaceKind::Earlier, F.creator}};
+                             {F.boundary ? FaceKind::Boundary : FaceKind::Earlier, F.creator, f}};
   emitted = true;
   return finishTet(tet, c, links, F.boundary ? kNoTet : F.creator);
 }

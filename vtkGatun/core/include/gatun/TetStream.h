@@ -20,9 +20,15 @@ enum class FaceKind : uint8_t {
   None = 3      // a face of a fallback ("raw") tetrahedron: adjacency is not tracked
 };
 
+/// `slot` names an interior face while it is open in the decoder's cut border: its Later side
+/// and its Earlier side carry the same slot, so a consumer pairs the two sides with an array
+/// indexed by slot instead of a hash of vertex ids. Slots are small (below the peak number of
+/// open faces) and reused once a face is closed, possibly by a Later face of the very tetrahedron
+/// that closes it: handle a tetrahedron's Earlier faces before its Later ones.
 struct FaceLink {
   FaceKind kind = FaceKind::None;
   uint64_t id = 0;
+  uint32_t slot = 0xFFFFFFFFu; // Earlier / Later faces only
 };
 
 /// One decoded tetrahedron. Face k is the face opposite v[k]. The vertex order has the original

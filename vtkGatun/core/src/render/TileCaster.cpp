@@ -1,0 +1,537 @@
+#include "TileCaster.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace gatun {
+
+namespace {
+
+// Faces of tetrahedron (0,1,2,3) with the orientation induced by its vertex order: face k omits k.
+const int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+// The six edges, in the order of EdgeLine arrays.
+const int kEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+
+// TokenFace entry of an interior face whose first side no ray of the band crosses: that side is
+// already done, and no face is kept for it.
+constexpr uint32_t kClosed = 0xFFFFFFFEu;
+
+} // namespace
+
+TileCaster::TileCaster(const CastContext& ctx, int row0, int row1) : X(ctx), Row0(row0), Row1(row1) {}
+
+// Crossings sorted along each ray alternate in / out (the boundary is closed); an odd count
+// means the ray starts inside (camera in the mesh or near plane cutting it): the first segment
+// then has only its back subsegment, which walks back to the near plane.
+void TileCaster::setup(const Crossing* begin, const Crossing* end) {
+  const uint32_t nb = uint32_t(X.boundary.size() / 3);
+  Faces.reserve(nb);
+  for (uint32_t i = 0; i < nb; ++i) newFace(&X.boundary[3 * i], true);
+  const uint32_t W = uint32_t(X.view.width), base = uint32_t(Row0) * W;
+  const uint32_t npix = uint32_t(Row1 - Row0) * W;
+  const size_t n = size_t(end - begin);
+  Rays.reserve(n);
+  std::vector<uint32_t> firstSegment;
+  firstSegment.reserve(n / 2);
+  auto addRay = [&](const Crossing& c) {
+    SubRay r;
+    r.t = c.t;
+    r.s = c.s;
+    r.face = c.face;
+    r.i = uint16_t(c.pixel % W);
+    r.j = uint16_t(c.pixel / W);
+    r.next = Faces[c.face].rays;
+    Faces[c.face].rays = uint32_t(Rays.size());
+    Rays.push_back(r);
+  };
+  for (const Crossing* i = begin; i < end;) {
+    const Crossing* j = i;
+    while (j < end && j->pixel == i->pixel) ++j;
+    const double lim = X.limit[i->pixel];
+    // Along the whole line the crossings pair up (the boundary is closed; an odd last one, from a
+    // non-manifold boundary, has no partner and is ignored). A segment is walked from both of its
+    // boundary ends even where the near or far plane or opaque geometry cuts it: only the
+    // integration is clipped to [0, limit]. Rays then never start or end inside a tetrahedron,
+    // which the readiness argument needs.
+    for (const Crossing* k = i; k + 1 < j; k += 2) {
+      if (k[1].t <= 0 || k[0].t >= lim) continue; // wholly behind the origin or beyond the limit
+      firstSegment.push_back(i->pixel - base);
+      if (X.opt.segments) SegmentEntry.push_back(k[0].t);
+      addRay(k[0]); // front subsegment 2s
+      addRay(k[1]); // back subsegment 2s + 1
+    }
+    i = j;
+  }
+  // first[p]: index of band pixel p's first segment; a pixel's segments end where the next one's begin.
+  std::vector<uint32_t> first(npix + 1, uint32_t(firstSegment.size()));
+  for (uint32_t s = uint32_t(firstSegment.size()); s-- > 0;) first[firstSegment[s]] = s;
+  for (uint32_t p = npix; p-- > 0;)
+    if (first[p] > first[p + 1]) first[p] = first[p + 1];
+  PixelSegments.swap(first);
+  RaysInFlight = Rays.size();
+  C.segments = firstSegment.size();
+  C.peakRaysInFlight = RaysInFlight;
+}
+
+// ---- faces and tetrahedra -----------------------------------------------------------------
+
+uint32_t TileCaster::newFace(const uint32_t v[3], bool boundary) {
+  uint32_t id;
+  if (!FreeFaces.empty()) {
+    id = FreeFaces.back();
+    FreeFaces.pop_back();
+  } else {
+    id = uint32_t(Faces.size());
+    Faces.emplace_back();
+  }
+  LiveFace& f = Faces[id];
+  f = LiveFace{};
+  f.v[0] = v[0]; f.v[1] = v[1]; f.v[2] = v[2];
+  std::sort(f.v, f.v + 3);
+  f.boundary = boundary;
+  C.peakLiveFaces = std::max<uint64_t>(C.peakLiveFaces, ++LiveFaceCount);
+  return id;
+}
+
+void TileCaster::freeFace(uint32_t id) {
+  LiveFace& f = Faces[id];
+  for (uint32_t r = f.rays; r != kNone;) { // nobody can take these any more
+    uint32_t n = Rays[r].next;
+    if (!Rays[r].done) {
+      ++Dropped;
+      finishRay(r);
+    }
+    r = n;
+  }
+  f.rays = kNone;
+  FreeFaces.push_back(id);
+  --LiveFaceCount;
+}
+
+uint32_t TileCaster::hookFace(uint32_t tet, int k, const DecodedTet& d) {
+  const StreamTet& st = d.st;
+  uint32_t id = kNone;
+  bool closed = false; // the other side is already done (no ray of the band crosses it)
+  switch (st.face[k].kind) {
+    case FaceKind::Boundary:
+      id = uint32_t(st.face[k].id);
+      break;
+    case FaceKind::Earlier:
+      if (d.token[k] != kNone) id = TokenFace[d.token[k]];
+      if (id == kClosed) {
+        id = kNone;
+        closed = true;
+      }
+      break;
+    case FaceKind::Later:
+      if (d.token[k] >= TokenFace.size()) TokenFace.resize(std::max<size_t>(2 * TokenFace.size(), d.token[k] + 1), kNone);
+      break;
+    case FaceKind::None: break;
+  }
+  if (id == kNone) { // a new face (the first side of a pair, or an isolated face of a raw tetrahedron)
+    uint32_t v[3], n = 0;
+    for (int j = 0; j < 4; ++j)
+      if (j != k) v[n++] = st.v[j];
+    id = newFace(v, false);
+    if (closed) Faces[id].sidesDone = 1;
+    if (st.face[k].kind == FaceKind::Later) TokenFace[d.token[k]] = id;
+  }
+  LiveFace& f = Faces[id];
+  (f.tet[0] == kNone ? f.tet[0] : f.tet[1]) = tet;
+  return id;
+}
+
+bool TileCaster::ready(const LiveTet& t) const {
+  uint8_t processed = 0;
+  for (int k = 0; k < 4; ++k)
+    if (Faces[t.face[k]].processed()) processed |= uint8_t(1 << k);
+  // A group covers the projection only if it has faces: when the eye is inside the tetrahedron
+  // every face is in one group, and all four must be processed. Both empty: seen exactly edge-on,
+  // no ray can cross it.
+  if (!t.groupPlus && !t.groupMinus) return true;
+  return (t.groupPlus && (t.groupPlus & ~processed) == 0) || (t.groupMinus && (t.groupMinus & ~processed) == 0);
+}
+
+/// A tetrahedron no ray of the band crosses: it costs its faces' bookkeeping and nothing else
+/// (no record, no face of its own). Its sides are done at once.
+void TileCaster::closeSides(const DecodedTet& d) {
+  for (int n = 0; n < 4; ++n) {
+    const int k = d.laterLast[n]; // Earlier faces first, as in admit()
+    const uint32_t token = d.token[k];
+    switch (d.st.face[k].kind) {
+      case FaceKind::Boundary:
+        finishSide(uint32_t(d.st.face[k].id), kNone);
+        break;
+      case FaceKind::Earlier:
+        if (token != kNone && TokenFace[token] != kClosed && TokenFace[token] != kNone) finishSide(TokenFace[token], kNone);
+        break;
+      case FaceKind::Later:
+        if (token >= TokenFace.size()) TokenFace.resize(std::max<size_t>(2 * TokenFace.size(), token + 1), kNone);
+        TokenFace[token] = kClosed;
+        break;
+      case FaceKind::None: break;
+    }
+  }
+}
+
+uint32_t TileCaster::admit(const DecodedTet& dt) {
+  const StreamTet& st = dt.st;
+  uint32_t id;
+  if (!FreeTets.empty()) {
+    id = FreeTets.back();
+    FreeTets.pop_back();
+  } else {
+    id = uint32_t(Tets.size());
+    Tets.emplace_back();
+  }
+  C.peakLiveTets = std::max<uint64_t>(C.peakLiveTets, ++LiveTetCount);
+  LiveTet& t = Tets[id];
+  t = LiveTet{};
+  t.index = st.index;
+  t.alive = true;
+  for (int k = 0; k < 4; ++k) {
+    t.v[k] = st.v[k];
+    std::memcpy(t.c[k], dt.c[k], sizeof(t.c[k]));
+    t.s[k] = dt.s[k];
+  }
+  t.groupPlus = dt.groupPlus;
+  t.groupMinus = dt.groupMinus;
+  t.transparent = dt.transparent;
+  // Earlier faces first: a Later face of this tetrahedron may reuse the slot of one it closes.
+  for (int pass = 0; pass < 2; ++pass)
+    for (int k = 0; k < 4; ++k)
+      if ((st.face[k].kind == FaceKind::Later) == (pass == 1)) Tets[id].face[k] = hookFace(id, k, dt);
+  if (ready(Tets[id])) {
+    Tets[id].queued = true;
+    Queue.push_back(id);
+  } else {
+    wait(id);
+  }
+  return id;
+}
+
+void TileCaster::wait(uint32_t id) {
+  for (int k = 0; k < 4; ++k) {
+    LiveFace& f = Faces[Tets[id].face[k]];
+    if (f.processed()) continue;
+    if (f.waiting[0] == kNone) f.waiting[0] = id;
+    else if (f.waiting[1] == kNone && f.waiting[0] != id) f.waiting[1] = id;
+  }
+}
+
+void TileCaster::freeTet(uint32_t id) {
+  for (int k = 0; k < 4; ++k) {
+    uint32_t fid = Tets[id].face[k];
+    if (fid == kNone) continue;
+    LiveFace& f = Faces[fid];
+    for (auto& w : f.waiting) if (w == id) w = kNone;
+  }
+  Tets[id].alive = false;
+  FreeTets.push_back(id);
+  --LiveTetCount;
+}
+
+/// Tetrahedron `tet` (kNone: one the band never admitted) is done with `face`: the face is now
+/// processed; when both sides (or the one side of a boundary face) are done it is freed, else
+/// the tetrahedron waiting on it is re-checked.
+void TileCaster::finishSide(uint32_t fid, uint32_t tet) {
+  LiveFace& f = Faces[fid];
+  ++f.sidesDone;
+  if (tet != kNone)
+    for (auto& s : f.tet) if (s == tet && !Tets[tet].resident) s = kNone;
+  const bool bothDone = f.boundary ? f.sidesDone >= 1 : f.sidesDone >= 2;
+  if (bothDone) {
+    freeFace(fid);
+    return;
+  }
+  for (uint32_t w : f.waiting) {
+    if (w == kNone || w == tet || !Tets[w].alive || Tets[w].queued) continue;
+    if (ready(Tets[w])) {
+      Tets[w].queued = true;
+      Queue.push_back(w);
+    }
+  }
+}
+
+// ---- rays ---------------------------------------------------------------------------------
+
+void TileCaster::finishRay(uint32_t r) {
+  SubRay& ray = Rays[r];
+  if (ray.done) return;
+  ray.done = true;
+  --RaysInFlight;
+  if (!FirstDone) {
+    FirstDone = true;
+    C.firstPartialSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+}
+
+/// The tetrahedron's six edge lines, each for its endpoints in vertex-id order; bit e of `flip`
+/// set where that order is the reverse of kEdge[e].
+void TileCaster::edges(const LiveTet& t, EdgeLine e[6], uint8_t& flip) const {
+  flip = 0;
+  for (int k = 0; k < 6; ++k) {
+    const int a = kEdge[k][0], b = kEdge[k][1];
+    if (t.v[a] < t.v[b]) {
+      e[k] = X.view.edge(t.c[a], t.c[b]);
+    } else {
+      e[k] = X.view.edge(t.c[b], t.c[a]);
+      flip |= uint8_t(1 << k);
+    }
+  }
+}
+
+bool TileCaster::exitFace(const LiveTet& t, const EdgeLine e[6], uint8_t flip, double x, double y, uint32_t entryFace,
+                          int dir, int& best, double bw[3]) const {
+  // The six edge sides once; each face reads three of them (side(i, j) = -side(j, i)).
+  double sd[4][4];
+  for (int k = 0; k < 6; ++k) {
+    const double s = sideAt(e[k], x, y);
+    const int a = kEdge[k][0], b = kEdge[k][1];
+    sd[a][b] = (flip >> k) & 1 ? -s : s;
+    sd[b][a] = -sd[a][b];
+  }
+  best = -1;
+  double bestZ = 0;
+  for (int k = 0; k < 4; ++k) {
+    if (t.face[k] == entryFace) continue;
+    const int a = kFace[k][0], b = kFace[k][1], c = kFace[k][2];
+    const double sab = sd[a][b], sbc = sd[b][c], sca = sd[c][a];
+    if (!((sab > 0 && sbc > 0 && sca > 0) || (sab < 0 && sbc < 0 && sca < 0))) continue;
+    const double sum = sab + sbc + sca;
+    const double w[3] = {sbc / sum, sca / sum, sab / sum};
+    const double z = w[0] * t.c[a][2] + w[1] * t.c[b][2] + w[2] * t.c[c][2];
+    // With consistent sides there is exactly one; otherwise the nearest in the walking
+    // direction (depth grows with the ray parameter).
+    if (best < 0 || (dir > 0 ? z < bestZ : z > bestZ)) {
+      best = k;
+      bestZ = z;
+      bw[0] = w[0]; bw[1] = w[1]; bw[2] = w[2];
+    }
+  }
+  return best >= 0;
+}
+
+void TileCaster::advance(uint32_t r, uint32_t tid, const EdgeLine e[6], uint8_t flip) {
+  SubRay& ray = Rays[r];
+  const LiveTet& t = Tets[tid];
+  const int dir = (r & 1) ? -1 : 1;
+  const uint32_t pixel = uint32_t(ray.j) * uint32_t(X.view.width) + ray.i;
+  int k;
+  double w[3];
+  if (!exitFace(t, e, flip, X.view.X(ray.i), X.view.Y(ray.j), ray.face, dir, k, w)) {
+    ++Dropped;
+    finishRay(r);
+    return;
+  }
+  const int* fv = kFace[k];
+  const double z = w[0] * t.c[fv[0]][2] + w[1] * t.c[fv[1]][2] + w[2] * t.c[fv[2]][2];
+  const double sx = w[0] * t.s[fv[0]] + w[1] * t.s[fv[1]] + w[2] * t.s[fv[2]];
+  double tx = X.view.rayT(ray.i, ray.j, z);
+  ++C.pieces;
+  const double s0 = X.cellData ? t.s[0] : ray.s; // cell scalars: the tetrahedron's own value
+  if (dir > 0) {
+    tx = std::max(tx, ray.t);
+    if (!t.transparent) deliver(r, pixel, 1, s0, sx, ray.t, tx);
+  } else {
+    tx = std::min(tx, ray.t);
+    if (!t.transparent) deliver(r, pixel, -1, sx, s0, tx, ray.t);
+  }
+  ray.t = tx;
+  ray.s = sx;
+  const uint32_t exit = t.face[k];
+  if (Faces[exit].boundary) {
+    // Left the mesh without meeting its partner: only possible where the sides were not
+    // consistent (a degenerate configuration); the partner then finishes on its own.
+    finishRay(r);
+    return;
+  }
+  attach(r, exit);
+}
+
+void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid) {
+  SubRay& f = Rays[fr];
+  SubRay& b = Rays[br];
+  const double sf = X.cellData ? Tets[tid].s[0] : f.s, sb = X.cellData ? Tets[tid].s[0] : b.s;
+  if (b.t > f.t && !Tets[tid].transparent)
+    deliver(fr, uint32_t(f.j) * uint32_t(X.view.width) + f.i, 1, sf, sb, f.t, b.t);
+  ++C.pieces;
+  finishRay(fr);
+  finishRay(br);
+}
+
+Rgba TileCaster::integrate(double s0, double s1, double t0, double t1) const {
+  if (X.opt.integrator == Integrator::Sampled) return integrateSampled(X.tf, s0, s1, t0, t1, X.step);
+  return integrateExact(X.tf, s0, s1, t1 - t0);
+}
+
+/// A piece of subsegment `ray`, front to back from (s0, t0) to (s1, t1), clipped to [0, the
+/// pixel's limit], composited over (front subsegments) or under (back ones) its colour. The
+/// colour is kept in float between pieces: its rounding, ~1e-7 per piece, stays far below an
+/// 8-bit level (the pieces themselves are integrated in double).
+void TileCaster::deliver(uint32_t r, uint32_t pixel, int dir, double s0, double s1, double t0, double t1) {
+  const double a = std::max(t0, 0.0), b = std::min(t1, double(X.limit[pixel]));
+  if (!(b > a)) return;
+  Rgba piece;
+  if (a == t0 && b == t1) {
+    piece = integrate(s0, s1, t0, t1);
+  } else {
+    auto at = [&](double u) { return t1 > t0 ? s0 + (s1 - s0) * (u - t0) / (t1 - t0) : s0; };
+    piece = integrate(at(a), at(b), a, b);
+  }
+  float* c = Rays[r].acc;
+  Rgba acc{c[0], c[1], c[2], c[3]};
+  if (dir > 0) acc.over(piece);
+  else acc.under(piece);
+  c[0] = float(acc.r); c[1] = float(acc.g); c[2] = float(acc.b); c[3] = float(acc.a);
+}
+
+void TileCaster::attach(uint32_t r, uint32_t fid) {
+  LiveFace& f = Faces[fid];
+  if (f.sidesDone > 0) {
+    // The far side is already processed: legal only for a resident tetrahedron while draining.
+    uint32_t far = kNone;
+    for (uint32_t s : f.tet)
+      if (s != kNone && Tets[s].alive && Tets[s].resident) far = s;
+    if (far != kNone) {
+      Rays[r].face = fid;
+      Walk.push_back({r, far});
+      return;
+    }
+    ++Dropped;
+    finishRay(r);
+    return;
+  }
+  Rays[r].face = fid;
+  Rays[r].next = f.rays;
+  f.rays = r;
+}
+
+void TileCaster::process(uint32_t tid) {
+  LiveTet& t = Tets[tid];
+  ++Stamp;
+  std::vector<uint32_t>& taken = Taken; // reused: a few rays per tetrahedron
+  taken.clear();
+  for (int k = 0; k < 4; ++k) {
+    LiveFace& f = Faces[t.face[k]];
+    for (uint32_t r = f.rays; r != kNone; r = Rays[r].next) {
+      taken.push_back(r);
+      Rays[r].stamp = Stamp;
+    }
+    f.rays = kNone;
+  }
+  if (!taken.empty()) {
+    if (X.touched) X.touched[t.index >> 6].fetch_or(uint64_t(1) << (t.index & 63), std::memory_order_relaxed);
+    else ++C.tetsTouched;
+  }
+  EdgeLine e[6];
+  uint8_t flip = 0;
+  if (!taken.empty()) edges(t, e, flip);
+  for (uint32_t r : taken) {
+    if (Rays[r].done) continue;
+    const uint32_t p = r ^ 1u;
+    if (Rays[p].stamp == Stamp && !Rays[p].done) {
+      (r & 1) == 0 ? meet(r, p, tid) : meet(p, r, tid);
+      continue;
+    }
+    advance(r, tid, e, flip);
+  }
+  // Draining: continue through resident tetrahedra. Inconsistent sides in a degenerate
+  // configuration could send a ray back and forth; the bound turns that into a dropped ray.
+  const size_t bound = 4 * Tets.size() + 1024;
+  for (size_t i = 0; i < Walk.size(); ++i) {
+    auto [r, far] = Walk[i];
+    if (Rays[r].done) continue;
+    if (i > bound) {
+      ++Dropped;
+      finishRay(r);
+      continue;
+    }
+    EdgeLine fe[6];
+    uint8_t ff = 0;
+    edges(Tets[far], fe, ff);
+    advance(r, far, fe, ff);
+  }
+  Walk.clear();
+}
+
+void TileCaster::drainQueue() {
+  while (!Queue.empty()) {
+    uint32_t id = Queue.back();
+    Queue.pop_back();
+    process(id);
+    Tets[id].queued = false;
+    for (int k = 0; k < 4; ++k) finishSide(Tets[id].face[k], id);
+    if (!Tets[id].resident) freeTet(id);
+  }
+}
+
+void TileCaster::consume(const DecodedTet& d) {
+  ++Consumed;
+  if (d.unreachable || d.rowHi < Row0 || d.rowLo >= Row1) closeSides(d);
+  else admit(d);
+  drainQueue();
+  if ((Consumed & 4095) == 0) sample();
+}
+
+/// The stream is exhausted but some tetrahedra never became ready (a visibility cycle, or
+/// rounding in a degenerate configuration). Process them anyway, but keep them resident, so
+/// rays reaching them later still walk through them. Rays still attached then have nowhere to go.
+void TileCaster::forceRemaining() {
+  for (uint32_t id = 0; id < Tets.size(); ++id) {
+    if (!Tets[id].alive || Tets[id].resident) continue;
+    ++C.tetsForced;
+    Tets[id].resident = true;
+    Tets[id].queued = true;
+    Queue.push_back(id);
+    drainQueue();
+  }
+}
+
+void TileCaster::finish() {
+  sample();
+  forceRemaining();
+  for (uint32_t f = 0; f < Faces.size(); ++f)
+    for (uint32_t r = Faces[f].rays; r != kNone; r = Rays[r].next)
+      if (!Rays[r].done) {
+        ++Dropped;
+        finishRay(r);
+      }
+  C.raysDropped = Dropped;
+}
+
+// ---- output -------------------------------------------------------------------------------
+
+void TileCaster::compose(Image& image, SegmentImage* out, uint32_t base) const {
+  const uint32_t W = uint32_t(X.view.width), first = uint32_t(Row0) * W;
+  auto colour = [&](size_t r) { const float* c = Rays[r].acc; return Rgba{c[0], c[1], c[2], c[3]}; };
+  for (uint32_t p = 0; p + 1 < PixelSegments.size(); ++p) {
+    Rgba px;
+    if (out) out->first[first + p] = base + PixelSegments[p];
+    for (uint32_t s = PixelSegments[p]; s < PixelSegments[p + 1]; ++s) {
+      Rgba seg = colour(2 * size_t(s));
+      seg.over(colour(2 * size_t(s) + 1));
+      px.over(seg);
+      if (out) {
+        float* o = &out->rgba[size_t(base + s) * 4];
+        o[0] = float(seg.r); o[1] = float(seg.g); o[2] = float(seg.b); o[3] = float(seg.a);
+        out->entry[base + s] = SegmentEntry[s];
+      }
+    }
+    float* o = &image.rgba[size_t(first + p) * 4];
+    o[0] = float(px.r); o[1] = float(px.g); o[2] = float(px.b); o[3] = float(px.a);
+  }
+}
+
+uint64_t TileCaster::bytes() const {
+  return Rays.capacity() * sizeof(SubRay) + PixelSegments.capacity() * 4 +
+         SegmentEntry.capacity() * 8 + Faces.capacity() * sizeof(LiveFace) + Tets.capacity() * sizeof(LiveTet) +
+         TokenFace.capacity() * 4 + (FreeFaces.capacity() + FreeTets.capacity() + Queue.capacity()) * 4;
+}
+
+void TileCaster::sample() {
+  C.peakBytes = std::max(C.peakBytes, bytes());
+  C.peakRaysInFlight = std::max(C.peakRaysInFlight, RaysInFlight);
+}
+
+} // namespace gatun

@@ -1,0 +1,154 @@
+// The object-space ray caster of Section 4 over one band of image rows: it consumes the
+// tetrahedra of the stream in decode order, walks the band's rays through them and keeps only
+// what those rays still need. Bands render independently from the same stream (one per core);
+// a tetrahedron whose screen box misses the band only closes its faces there.
+#pragma once
+#include "CameraSpace.h"
+#include "Optics.h"
+#include "gatun/Render.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+namespace gatun {
+
+constexpr uint32_t kNone = 0xFFFFFFFFu;
+
+/// A tetrahedron as the decoding thread hands it over: adjacency plus copies of what the casters
+/// need, so they never read the stream's growing vertex table, and everything about it that
+/// depends only on the tetrahedron and the view (computed there, once for every band).
+struct DecodedTet {
+  StreamTet st;
+  double c[4][3];        // camera-space positions (CameraSpace.h)
+  double s[4];           // scalars (cell data: the cell's value four times)
+  uint32_t token[4];     // per face: the stream's slot of an interior face (kNone otherwise)
+  uint8_t laterLast[4];  // the faces, Later ones last (see FaceLink::slot)
+  int32_t rowLo, rowHi;  // pixel rows whose centres its screen box may hold (all when unbounded)
+  uint8_t groupPlus, groupMinus;
+  bool unreachable;      // raw, or no pixel ray can cross it: no band admits it
+  bool transparent;
+};
+
+/// A subsegment: one end of a segment (a stretch of a ray inside the mesh) walking towards the
+/// other end, front to back or back to front. Subsegments come in pairs: the front one of segment
+/// s is 2s, the back one 2s + 1, so the segment, the partner and the direction are all implied
+/// by the index. One cache line, colour included: rays are visited in decode order, i.e. all
+/// over the array, and every step then costs one cache miss.
+struct alignas(64) SubRay {
+  uint32_t next = kNone;  // next ray attached to the same face
+  uint32_t stamp = 0;     // processing round that took it
+  uint32_t face = kNone;  // face it is attached to
+  uint16_t i = 0, j = 0;  // its pixel
+  double t = 0, s = 0;    // position along the ray and scalar there
+  float acc[4] = {0, 0, 0, 0}; // premultiplied RGBA: front ones composited over, back ones under
+  bool done = false;
+};
+static_assert(sizeof(SubRay) == 64, "a subsegment should fill one cache line");
+
+/// A face seen by at least one admitted tetrahedron, alive while some side still needs it.
+struct LiveFace {
+  uint32_t v[3];               // sorted vertex ids
+  uint32_t tet[2] = {kNone, kNone};
+  uint32_t waiting[2] = {kNone, kNone};
+  uint32_t rays = kNone;       // head of the attached list
+  uint8_t sidesDone = 0;       // tetrahedra on it that are processed (or skipped)
+  bool boundary = false;
+  bool processed() const { return boundary || sidesDone > 0; }
+};
+
+struct LiveTet {
+  uint64_t index;      // in the stream
+  uint32_t v[4];
+  uint32_t face[4];    // face k is opposite v[k]
+  double c[4][3];      // camera space
+  double s[4];
+  uint8_t groupPlus = 0, groupMinus = 0; // faces by sign of projected area (radix-3 table)
+  bool queued = false, resident = false, alive = false;
+  bool transparent = false; // zero opacity over its scalar range: rays pass without integrating
+};
+
+/// A boundary crossing of a pixel ray: where one of its subsegments starts.
+struct Crossing {
+  uint32_t pixel;
+  uint32_t face;
+  double t, s;
+};
+
+/// What the bands share, read-only while they run.
+struct CastContext {
+  const ViewFrame& view;
+  const TransferFunction& tf;
+  const RenderOptions& opt;
+  bool cellData;
+  double step;                   // sampling step (Integrator::Sampled)
+  const std::vector<float>& limit; // per pixel: ray length (far plane or opaque depth)
+  const std::vector<uint32_t>& boundary; // boundary faces, three vertex ids each
+  /// With several bands: one bit per tetrahedron of the stream, set by whichever band walks a
+  /// ray through it, so "touched" counts each tetrahedron once (null with one band).
+  std::atomic<uint64_t>* touched;
+};
+
+class TileCaster {
+public:
+  /// Rows [row0, row1) of the image; `crossings` (sorted by pixel, then t) are the band's.
+  TileCaster(const CastContext& ctx, int row0, int row1);
+  void setup(const Crossing* begin, const Crossing* end);
+  void consume(const DecodedTet& d);
+  /// The stream is exhausted: force what never became ready, drop what cannot continue.
+  void finish();
+  /// The band's pixels and segments into the whole image (segments: from `segmentBase` on).
+  void compose(Image& image, SegmentImage* segments, uint32_t segmentBase) const;
+  uint32_t segmentCount() const { return uint32_t(Rays.size() / 2); }
+  /// Counters of this band (tetsDecoded / touched / skipped are the caller's).
+  const RenderCounters& counters() const { return C; }
+  uint64_t dropped() const { return Dropped; }
+  uint64_t bytes() const;
+  std::chrono::steady_clock::time_point start;
+  int row0() const { return Row0; }
+
+private:
+  uint32_t admit(const DecodedTet& t);
+  void closeSides(const DecodedTet& d); // a tetrahedron no ray of the band crosses
+  uint32_t hookFace(uint32_t tet, int k, const DecodedTet& d);
+  bool ready(const LiveTet& t) const;
+  void wait(uint32_t tet);
+  void process(uint32_t tet);
+  void finishSide(uint32_t face, uint32_t tet);
+  void drainQueue();
+  void forceRemaining();
+  void edges(const LiveTet& t, EdgeLine e[6], uint8_t& flip) const;
+  void attach(uint32_t ray, uint32_t face);
+  void advance(uint32_t ray, uint32_t tet, const EdgeLine e[6], uint8_t flip);
+  void meet(uint32_t front, uint32_t back, uint32_t tet);
+  void finishRay(uint32_t ray);
+  bool exitFace(const LiveTet& t, const EdgeLine e[6], uint8_t flip, double X, double Y, uint32_t entryFace, int dir,
+                int& k, double w[3]) const;
+  void freeTet(uint32_t tet);
+  void freeFace(uint32_t face);
+  uint32_t newFace(const uint32_t v[3], bool boundary);
+  void deliver(uint32_t ray, uint32_t pixel, int dir, double s0, double s1, double t0, double t1);
+  Rgba integrate(double s0, double s1, double t0, double t1) const;
+  void sample();
+
+  const CastContext& X;
+  int Row0, Row1;
+  std::vector<SubRay> Rays;
+  std::vector<uint32_t> PixelSegments; // per band pixel: first segment; segments contiguous
+  std::vector<double> SegmentEntry;    // per segment, only for RenderOptions::segments
+  std::vector<LiveFace> Faces;
+  std::vector<uint32_t> FreeFaces;
+  std::vector<LiveTet> Tets;
+  std::vector<uint32_t> FreeTets;
+  std::vector<uint32_t> Queue;
+  std::vector<uint32_t> TokenFace; // pairing token -> face waiting for its other tet
+  std::vector<std::pair<uint32_t, uint32_t>> Walk; // (ray, resident tet) when draining
+  std::vector<uint32_t> Taken;
+  uint32_t Stamp = 0;
+  uint64_t LiveTetCount = 0, LiveFaceCount = 0, RaysInFlight = 0, Dropped = 0, Consumed = 0;
+  bool FirstDone = false;
+  RenderCounters C;
+};
+
+} // namespace gatun
