@@ -116,7 +116,8 @@ public:
 
   ///@{
   /**
-   * Threads the engine may use (default 2: one decodes while the other casts).
+   * Threads that cast (default 2): the image is cast in that many bands of rows, each on its
+   * own thread, while one more thread decodes the tetrahedra they all walk through.
    */
   vtkSetClampMacro(NumberOfThreads, int, 1, 64);
   vtkGetMacro(NumberOfThreads, int);
