@@ -32,6 +32,19 @@ TEST(Optics, MeanTransmittanceMatchesQuadrature) {
     }
 }
 
+TEST(Optics, MeanTransmittanceModerateDepthsToRounding) {
+  // The range nearly every piece of a real mesh falls in (the larger depth from 0.02 to 1),
+  // where the series about the middle is used: it must be as good as double rounding, not just 1e-9.
+  for (double D = 0; D <= 1.0; D += 0.0625)
+    for (double E = 0; E <= 1.0; E += 0.0625)
+      for (double eps : {0.0, 1e-9, 0.017}) {
+        const double e = std::min(1.0, E + eps);
+        if (std::max(D, e) < 0.02) continue; // the 4th-order expansion (3e-11), tested above
+        const double ref = double(psiBrute(D, e));
+        EXPECT_NEAR(meanTransmittance(D, e), ref, 4e-15 * ref) << "D=" << D << " E=" << e;
+      }
+}
+
 TEST(Optics, HugeDepthsStayFinite) {
   for (double D : {1e3, 1e5, 1e7})
     for (double E : {0.0, 1.0, 1e3, 1e7}) {

@@ -73,15 +73,28 @@ double meanTransmittance(double D, double E) {
     return 1 - i1 + i2 / 2 - i3 / 6 + i4 / 24;
   }
   if (std::max(D, E) <= 1.0) {
-    // Moderate depths (nearly every piece of a real mesh): 6-point Gauss-Legendre of the smooth
-    // integrand; the error term (n!)^4 / ((2n+1) ((2n)!)^3) max|f^(12)| is below 2e-16 here.
-    static const double x[6] = {0.033765242898423987, 0.16939530676686775, 0.38069040695840156,
-                                0.61930959304159844,  0.83060469323313225, 0.96623475710157601};
-    static const double w[6] = {0.085662246189585178, 0.18038078652406930, 0.23395696728634552,
-                                0.23395696728634552,  0.18038078652406930, 0.085662246189585178};
-    double sum = 0;
-    for (int i = 0; i < 6; ++i) sum += w[i] * std::exp(-(D * x[i] + a * x[i] * x[i]));
-    return sum;
+    // Moderate depths (nearly every piece of a real mesh): about the middle, u = 1/2 + v,
+    // D u + a u^2 = g0 + g1 v + a v^2, and exp(-(g1 v + a v^2)) = sum_n c_n v^n with
+    // (n + 1) c_(n+1) = -(g1 c_n + 2 a c_(n-1)); the odd powers integrate to 0 over |v| <= 1/2,
+    // v^n to 2^-n / (n + 1). Here |g1| <= 1 and |a| <= 1/2, so the terms fall like 0.75^n / n!:
+    // 20 of them leave less than 1e-18. One exponential instead of a quadrature's six.
+    // In the scaled coefficients b_n = c_n 2^-n: (n + 1) b_(n+1) = -(h1 b_n + h2 b_(n-1)) with
+    // h1 = g1 / 2, h2 = a / 2, and the integral is sum over even n of b_n / (n + 1).
+    static const struct Reciprocals {
+      double r[22];
+      Reciprocals() { for (int n = 0; n < 22; ++n) r[n] = 1.0 / (n + 1); }
+    } kInv;
+    const double g0 = 0.5 * D + 0.25 * a, h1 = 0.5 * (D + a), h2 = 0.5 * a;
+    double bPrev = 1, b = -h1, sum = 1; // b_(n-1), b_n
+    for (int n = 1; n < 20; n += 2) {
+      const double b2 = -(h1 * b + h2 * bPrev) * kInv.r[n];      // b_(n+1), even
+      const double b3 = -(h1 * b2 + h2 * b) * kInv.r[n + 1];     // b_(n+2), odd
+      sum += b2 * kInv.r[n + 1];
+      bPrev = b2;
+      b = b3;
+      if (std::abs(b2) + std::abs(b3) < 1e-18) break;
+    }
+    return std::exp(-g0) * sum;
   }
   if (std::abs(a) < 0.05) {
     // exp(-a u^2) = sum_n (-a)^n u^(2n) / n!, with only as many terms as |a| needs for 1e-13.
@@ -105,64 +118,86 @@ double meanTransmittance(double D, double E) {
   return (dawson(D / (2 * s)) - zeta * dawson(E / (2 * s))) / s;
 }
 
-namespace {
-
-/// Whether a transfer-function node lies strictly between lo and hi (nodes are sorted).
-bool nodeBetween(const std::vector<double>& xs, double lo, double hi) {
-  auto it = std::upper_bound(xs.begin(), xs.end(), lo);
-  return it != xs.end() && *it < hi;
+LinearTransferFunction::LinearTransferFunction(const TransferFunction& tf) {
+  Nodes = tf.colorX;
+  Nodes.insert(Nodes.end(), tf.opacityX.begin(), tf.opacityX.end());
+  std::sort(Nodes.begin(), Nodes.end());
+  Nodes.erase(std::unique(Nodes.begin(), Nodes.end()), Nodes.end());
+  // Interval k runs from node k - 1 to node k; both functions are linear on each, constant on
+  // the two unbounded ones. Values and slopes come from the functions themselves.
+  const size_t n = Nodes.size();
+  Pieces.resize(n + 1);
+  for (size_t k = 0; k <= n; ++k) {
+    Linear& p = Pieces[k];
+    const bool bounded = k > 0 && k < n;
+    p.x = n == 0 ? 0.0 : k == 0 ? Nodes[0] : Nodes[k - 1];
+    const double x1 = bounded ? Nodes[k] : p.x, w = bounded ? x1 - p.x : 1.0;
+    const auto c0 = tf.color(p.x), c1 = tf.color(x1);
+    for (int i = 0; i < 3; ++i) {
+      p.rgb[i] = c0[i];
+      p.dRgb[i] = bounded ? (c1[i] - c0[i]) / w : 0.0;
+    }
+    p.tau = tf.opacityAt(p.x) / tf.unitDistance;
+    p.dTau = bounded ? (tf.opacityAt(x1) / tf.unitDistance - p.tau) / w : 0.0;
+  }
 }
 
-/// Breakpoints of the transfer functions strictly between s0 and s1, ordered from s0 to s1.
-void breakpoints(const TransferFunction& tf, double s0, double s1, std::vector<double>& out) {
-  out.clear();
-  const double lo = std::min(s0, s1), hi = std::max(s0, s1);
-  for (const auto* xs : {&tf.colorX, &tf.opacityX})
-    for (double x : *xs)
-      if (x > lo && x < hi) out.push_back(x);
-  if (s0 <= s1) std::sort(out.begin(), out.end());
-  else std::sort(out.begin(), out.end(), std::greater<double>());
+int LinearTransferFunction::interval(double s) const {
+  if (Nodes.empty() || !(s > Nodes.front())) return 0; // also NaN: the first node's values
+  if (s >= Nodes.back()) return int(Nodes.size());
+  return int(std::upper_bound(Nodes.begin(), Nodes.end(), s) - Nodes.begin());
 }
 
-Rgba piece(const TransferFunction& tf, double sf, double sb, double L) {
+Rgba LinearTransferFunction::piece(int k, double sf, double sb, double L) const {
   Rgba out;
   if (!(L > 0)) return out;
-  const double tauF = tf.opacityAt(sf) / tf.unitDistance, tauB = tf.opacityAt(sb) / tf.unitDistance;
+  const Linear& p = Pieces[size_t(k)];
+  // Offsets into the interval; none on the two unbounded ones, which are constant (and where a
+  // NaN scalar lands: it takes the first node's values, as TransferFunction does).
+  const bool bounded = k > 0 && size_t(k) < Nodes.size();
+  const double df = bounded ? sf - p.x : 0.0, db = bounded ? sb - p.x : 0.0;
+  const double tauF = std::max(0.0, p.tau + p.dTau * df), tauB = std::max(0.0, p.tau + p.dTau * db);
   const double D = L * tauF, E = L * tauB;
   if (D <= 0 && E <= 0) return out;
-  const auto cf = tf.color(sf), cb = tf.color(sb);
   const double psi = meanTransmittance(D, E);
   const double alpha = -std::expm1(-0.5 * (D + E)); // 1 - zeta, exact for tiny depths
   const double zeta = 1.0 - alpha;
   // For optical depths near 1e-16 these differences lose relative digits, but their absolute
   // error stays ~1e-16, far below what any image can show.
   const double wf = 1.0 - psi, wb = psi - zeta;
-  out.r = cf[0] * wf + cb[0] * wb;
-  out.g = cf[1] * wf + cb[1] * wb;
-  out.b = cf[2] * wf + cb[2] * wb;
+  out.r = (p.rgb[0] + p.dRgb[0] * df) * wf + (p.rgb[0] + p.dRgb[0] * db) * wb;
+  out.g = (p.rgb[1] + p.dRgb[1] * df) * wf + (p.rgb[1] + p.dRgb[1] * db) * wb;
+  out.b = (p.rgb[2] + p.dRgb[2] * df) * wf + (p.rgb[2] + p.dRgb[2] * db) * wb;
   out.a = alpha;
   return out;
 }
 
-} // namespace
-
-Rgba integrateExact(const TransferFunction& tf, double s0, double s1, double L) {
+Rgba integrateExact(const LinearTransferFunction& tf, double s0, double s1, double L) {
+  if (!(L > 0)) return Rgba{};
+  const int k0 = tf.interval(s0), k1 = tf.interval(s1);
+  if (k0 == k1) return tf.piece(k0, s0, s1, L); // no node between: nearly every piece
+  // Split at the nodes strictly between s0 and s1, from s0 towards s1; each part lies in one
+  // interval, found from its middle.
+  const std::vector<double>& x = tf.nodes();
+  const int step = k1 > k0 ? 1 : -1;
   Rgba acc;
-  if (!(L > 0)) return acc;
-  const double lo = std::min(s0, s1), hi = std::max(s0, s1);
-  if (!nodeBetween(tf.colorX, lo, hi) && !nodeBetween(tf.opacityX, lo, hi)) return piece(tf, s0, s1, L);
-  thread_local std::vector<double> bp;
-  breakpoints(tf, s0, s1, bp);
   double prevS = s0, prevW = 0;
   const double ds = s1 - s0;
-  for (size_t i = 0; i <= bp.size(); ++i) {
-    const double s = i < bp.size() ? bp[i] : s1;
-    const double w = i < bp.size() ? (s - s0) / ds : 1.0;
-    acc.over(piece(tf, prevS, s, (w - prevW) * L));
+  for (int j = k1 > k0 ? k0 : k0 - 1;; j += step) {
+    const bool last = k1 > k0 ? j >= k1 : j < k1;
+    const double s = last ? s1 : x[size_t(j)];
+    if (!last && !(k1 > k0 ? (s > s0 && s < s1) : (s < s0 && s > s1))) continue;
+    const double w = last ? 1.0 : (s - s0) / ds;
+    acc.over(tf.piece(tf.interval(0.5 * (prevS + s)), prevS, s, (w - prevW) * L));
     prevS = s;
     prevW = w;
+    if (last) break;
   }
   return acc;
+}
+
+Rgba integrateExact(const TransferFunction& tf, double s0, double s1, double L) {
+  return integrateExact(LinearTransferFunction(tf), s0, s1, L);
 }
 
 Rgba integrateSampled(const TransferFunction& tf, double s0, double s1, double t0, double t1, double step) {

@@ -8,6 +8,7 @@
 #include "gatun/Render.h"
 
 #include <array>
+#include <vector>
 
 namespace gatun {
 
@@ -29,7 +30,30 @@ struct Rgba {
 /// Mean transmittance over a piece with optical depths D = L tau_f and E = L tau_b at its ends.
 double meanTransmittance(double D, double E);
 
+/// The transfer functions as linear pieces between the union of their nodes: a ray piece then
+/// finds its interval once instead of searching each function at each end and for nodes between.
+class LinearTransferFunction {
+public:
+  explicit LinearTransferFunction(const TransferFunction& tf);
+  /// 0 for s <= the first node (and NaN), n for s >= the last of the n nodes, else the k with
+  /// node[k - 1] <= s < node[k].
+  int interval(double s) const;
+  /// Exact piece from sf (front) to sb (back), length L, both scalars in interval k.
+  Rgba piece(int k, double sf, double sb, double L) const;
+  const std::vector<double>& nodes() const { return Nodes; }
+
+private:
+  struct Linear {
+    double x;              // where the values below are taken
+    double rgb[3], dRgb[3]; // colour and its slope
+    double tau, dTau;       // attenuation (opacity / unit distance) and its slope
+  };
+  std::vector<double> Nodes;
+  std::vector<Linear> Pieces; // one per interval
+};
+
 /// Exact piece from s0 (at the front) to s1 (at the back), length L.
+Rgba integrateExact(const LinearTransferFunction& tf, double s0, double s1, double L);
 Rgba integrateExact(const TransferFunction& tf, double s0, double s1, double L);
 
 /// Unit-distance sampling: samples at ray parameters k * step inside [t0, t1), scalar linear from

@@ -262,9 +262,9 @@ void StreamingRayCaster::runSerial(TileCaster& band) {
 // Two cores without giving up streaming: one thread decodes and classifies, every band casts
 // the same decoded batches on its own thread (the first band on the calling thread, which also
 // reports progress), with a few batches in between.
-void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& bands) {
+void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& bands, int threads) {
   BatchRing ring;
-  ring.consumed.assign(bands.size(), 0);
+  ring.consumed.assign(size_t(threads), 0);
   RingBytes = BatchRing::kSlots * BatchRing::kBatch * sizeof(DecodedTet) * 2;
   std::thread producer([&] {
     std::vector<DecodedTet> batch;
@@ -295,30 +295,32 @@ void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& band
     ring.done = true;
     ring.cv.notify_all();
   });
-  auto cast = [&](size_t b) {
+  // Thread t casts bands t, t + threads, ... (one each today).
+  const size_t nt = ring.consumed.size();
+  auto cast = [&](size_t t) {
     uint64_t consumed = 0;
     while (true) {
       const std::vector<DecodedTet>* batch;
       {
         std::unique_lock<std::mutex> lock(ring.m);
-        ring.cv.wait(lock, [&] { return ring.consumed[b] < ring.produced || ring.done || ring.stop; });
-        if (ring.stop || ring.consumed[b] == ring.produced) break;
-        batch = &ring.slot[ring.consumed[b] % BatchRing::kSlots];
+        ring.cv.wait(lock, [&] { return ring.consumed[t] < ring.produced || ring.done || ring.stop; });
+        if (ring.stop || ring.consumed[t] == ring.produced) break;
+        batch = &ring.slot[ring.consumed[t] % BatchRing::kSlots];
       }
       bool go = true;
       for (const DecodedTet& d : *batch) {
-        bands[b]->consume(d);
-        if (b == 0 && !(go = reportProgress(++consumed))) break;
+        for (size_t b = t; b < bands.size(); b += nt) bands[b]->consume(d);
+        if (t == 0 && !(go = reportProgress(++consumed))) break;
       }
       std::lock_guard<std::mutex> lock(ring.m);
-      ++ring.consumed[b];
+      ++ring.consumed[t];
       if (!go) ring.stop = true;
       ring.cv.notify_all();
       if (!go) break;
     }
   };
   std::vector<std::thread> casters;
-  for (size_t b = 1; b < bands.size(); ++b) casters.emplace_back(cast, b);
+  for (size_t t = 1; t < nt; ++t) casters.emplace_back(cast, t);
   cast(0);
   for (auto& th : casters) th.join();
   producer.join();
@@ -389,10 +391,14 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
     if (Opt.depthLimit.size() == npix) Limit[p] = std::min(Limit[p], Opt.depthLimit[p]);
   }
   std::vector<Crossing> crossings = projectBoundary();
-  const int nbands = Opt.threads >= 2 ? std::max(1, std::min({Opt.threads, 8, Cam.height})) : 1;
+  const int nthreads = Opt.threads >= 2 ? std::max(1, std::min({Opt.threads, 8, Cam.height})) : 1;
+  // One band per thread: two bands per thread balanced no better here (measured), and every
+  // tetrahedron straddling a band edge is admitted by both bands.
+  const int nbands = nthreads;
   const std::vector<int> rows = bandRows(crossings, nbands);
   if (nbands > 1) Touched = std::vector<std::atomic<uint64_t>>(size_t(Stream.info().tets / 64 + 1));
-  const CastContext ctx{View, Tf, Opt, Scalar.cellData,
+  const LinearTransferFunction linear(Tf);
+  const CastContext ctx{View, Tf, linear, Opt, Scalar.cellData,
                         Opt.sampleDistance > 0 ? Opt.sampleDistance : Tf.unitDistance / 4, Limit,
                         Stream.boundaryFaces(), Touched.empty() ? nullptr : Touched.data()};
   std::vector<std::unique_ptr<TileCaster>> bands;
@@ -408,7 +414,7 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
     at = stop;
   }
   std::vector<Crossing>().swap(crossings); // the bands hold their subsegments now
-  if (nbands > 1) runBands(bands);
+  if (nthreads > 1) runBands(bands, nthreads);
   else runSerial(*bands[0]);
   if (!Stream.status()) return Stream.status();
   for (auto& b : bands) b->finish();

@@ -36,7 +36,7 @@ private:
   // casting
   bool reportProgress(uint64_t consumed); // false: cancelled
   void runSerial(TileCaster& band);
-  void runBands(std::vector<std::unique_ptr<TileCaster>>& bands);
+  void runBands(std::vector<std::unique_ptr<TileCaster>>& bands, int threads);
   void gather(const std::vector<std::unique_ptr<TileCaster>>& bands, Image& image, RenderCounters& counters);
 
   TetStream& Stream;

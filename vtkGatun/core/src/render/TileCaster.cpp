@@ -362,7 +362,7 @@ void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid) {
 
 Rgba TileCaster::integrate(double s0, double s1, double t0, double t1) const {
   if (X.opt.integrator == Integrator::Sampled) return integrateSampled(X.tf, s0, s1, t0, t1, X.step);
-  return integrateExact(X.tf, s0, s1, t1 - t0);
+  return integrateExact(X.linear, s0, s1, t1 - t0);
 }
 
 /// A piece of subsegment `ray`, front to back from (s0, t0) to (s1, t1), clipped to [0, the

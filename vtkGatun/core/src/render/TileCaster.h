@@ -80,6 +80,7 @@ struct Crossing {
 struct CastContext {
   const ViewFrame& view;
   const TransferFunction& tf;
+  const LinearTransferFunction& linear; // the same, for the exact integrator
   const RenderOptions& opt;
   bool cellData;
   double step;                   // sampling step (Integrator::Sampled)
