@@ -481,6 +481,7 @@ void vtkGatunStreamingRayCaster::Render(vtkRenderer* ren, vtkVolume* vol)
   this->TetsFreedAtOnce = 0;
   this->PeakLiveTets = this->PeakLiveFaces = this->PeakRaysInFlight = this->PeakBytes = 0;
   this->RaysDropped = 0;
+  this->RaysSpawned = 0;
   this->FirstPartialSeconds = this->TotalSeconds = 0.0;
   if (!ren || !vol || !vol->GetProperty())
   {
@@ -997,6 +998,7 @@ void vtkGatunStreamingRayCaster::RenderInternal(
   this->PeakRaysInFlight = counters.peakRaysInFlight;
   this->PeakBytes = counters.peakBytes;
   this->RaysDropped = counters.raysDropped;
+  this->RaysSpawned = counters.raysSpawned;
   this->FirstPartialSeconds = counters.firstPartialSeconds;
   this->TotalSeconds = counters.totalSeconds;
   if (!status)
@@ -1171,6 +1173,7 @@ void vtkGatunStreamingRayCaster::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PeakRaysInFlight: " << this->PeakRaysInFlight << "\n";
   os << indent << "PeakBytes: " << this->PeakBytes << "\n";
   os << indent << "RaysDropped: " << this->RaysDropped << "\n";
+  os << indent << "RaysSpawned: " << this->RaysSpawned << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
   os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";

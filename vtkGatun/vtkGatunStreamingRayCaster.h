@@ -205,11 +205,12 @@ public:
 
   ///@{
   /**
-   * What the last render did (zeros before the first). Tetrahedra "touched" had a ray through
-   * them, "skipped" none (touched + skipped = decoded); "freed at once" are the skipped ones
-   * proven unreachable by their classification, "forced" were processed at the end without
-   * being ready, "transparent" have zero opacity over their scalar range (rays pass them
-   * without integrating); the peaks are of tetrahedra, faces and ray ends alive at once and of
+   * What the last render did (zeros before the first). Tetrahedra "touched" had a ray walked
+   * through them, "skipped" none (touched + skipped = decoded); "freed at once" are the skipped
+   * ones that cost only their classification (unreachable, or transparent), "forced" were
+   * processed at the end without being ready, "transparent" have zero opacity over their scalar
+   * range (never kept: rays end on their faces, and RaysSpawned new ones start past them); the
+   * peaks are of tetrahedra, faces and ray ends alive at once and of
    * the engine's bytes; FirstPartialSeconds is the time until the first ray was finished,
    * TotalSeconds the engine's whole time; RaysDropped must be 0.
    */
@@ -224,6 +225,7 @@ public:
   vtkGetMacro(PeakRaysInFlight, vtkTypeUInt64);
   vtkGetMacro(PeakBytes, vtkTypeUInt64);
   vtkGetMacro(RaysDropped, vtkTypeUInt64);
+  vtkGetMacro(RaysSpawned, vtkTypeUInt64);
   vtkGetMacro(FirstPartialSeconds, double);
   vtkGetMacro(TotalSeconds, double);
   ///@}
@@ -293,6 +295,7 @@ protected:
   vtkTypeUInt64 PeakRaysInFlight = 0;
   vtkTypeUInt64 PeakBytes = 0;
   vtkTypeUInt64 RaysDropped = 0;
+  vtkTypeUInt64 RaysSpawned = 0;
   double FirstPartialSeconds = 0.0;
   double TotalSeconds = 0.0;
   vtkTypeUInt64 PiecesInFrame = 0;

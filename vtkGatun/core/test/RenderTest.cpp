@@ -945,7 +945,8 @@ TEST(RenderStream, OpacityNodesOffColourNodes) {
 
 TEST(RenderStream, TransparentTetrahedra) {
   // Opacity 0 over s in [0, 0.4]: the tetrahedra of the box with every vertex at x <= 0.4 are
-  // transparent; rays walk through them without integrating and the image must not change.
+  // transparent; they are never kept, rays end and start again on their faces, and the image
+  // must not change.
   TransferFunction tf;
   tf.colorX = {0, 0.4, 0.7, 1};
   tf.colorRGB = {{1, 0, 0}, {0.2, 0.9, 0.1}, {0.1, 0.3, 1}, {1, 1, 0.2}};
@@ -974,6 +975,42 @@ TEST(RenderStream, TransparentTetrahedra) {
   EXPECT_EQ(blank.counters.tetsTransparent, c.mesh.tetCount());
   EXPECT_EQ(blank.counters.raysDropped, 0u);
   EXPECT_EQ(*std::max_element(blank.image.rgba.begin(), blank.image.rgba.end()), 0.0f);
+}
+
+TEST(RenderStream, TransparentRegionsInside) {
+  // Opacity 0 over a middle band of a smooth, non-monotonic field: along a ray, visible runs
+  // alternate with transparent regions, so walkers end and new ones start on the faces between
+  // (spawned when a transparent tetrahedron meets one not yet processed); seen from outside,
+  // from inside and across the shells' gaps.
+  TransferFunction tf;
+  tf.colorX = {0, 0.5, 1};
+  tf.colorRGB = {{0.9, 0.15, 0.1}, {0.1, 0.85, 0.25}, {0.2, 0.3, 1.0}};
+  tf.opacityX = {0, 0.3, 0.4, 0.55, 0.62, 1};
+  tf.opacity = {0.5, 0.6, 0, 0, 0.8, 0.3};
+  tf.unitDistance = 0.2;
+  Mesh box = boxSx(10), shells = nestedShells(10);
+  for (Mesh* m : {&box, &shells}) {
+    m->pointData = AttributeSet{};
+    addPointScalar(*m, "s", smoothField);
+  }
+  const Case cases[] = {prepare("box, smooth s", std::move(box)), prepare("nested shells, smooth s", std::move(shells))};
+  const Camera views[] = {makeCamera({2.2, 1.7, 1.9}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 64, 64),
+                          makeCamera({2.5, 3.5, 4.5}, {0.5, 0.5, 0.5}, {0, 0, 1}, true, 1.0, 64, 64),
+                          makeCamera({0.47, 0.52, 0.49}, {0.1, 0.9, 0.8}, {0, 0, 1}, false, 60, 64, 64)};
+  const char* names[] = {"perspective 60 oblique, transparent band", "parallel oblique, transparent band",
+                         "perspective 60 inside, transparent band"};
+  for (const Case& c : cases)
+    for (int v = 0; v < 3; ++v) {
+      checkView(c, names[v], views[v], tf);
+      const EngineRun run = runEngine(c.bytes, "s", false, views[v], tf, Integrator::Exact, 0);
+      ASSERT_TRUE(run.status.isOk()) << run.status.message();
+      EXPECT_GT(run.counters.tetsTransparent, 0u);
+      EXPECT_LT(run.counters.tetsTransparent, c.mesh.tetCount());
+      EXPECT_GT(run.counters.raysSpawned, 0u) << names[v];
+      EXPECT_EQ(run.counters.raysDropped, 0u);
+      // Transparent tetrahedra are never kept: the peak of live ones stays below the others.
+      EXPECT_LE(run.counters.peakLiveTets, c.mesh.tetCount() - run.counters.tetsTransparent + 0u);
+    }
 }
 
 TEST(RenderStream, CellScalars) {

@@ -96,18 +96,21 @@ struct RenderOptions {
   SegmentImage* segments = nullptr;
 };
 
-/// What a render did. Tetrahedra "touched" had at least one ray through them; "skipped" none;
-/// of those, "freed at once" were proven unreachable by their classification (outside the view
-/// or between pixel centres) and freed right after it. touched + skipped = decoded. "forced"
+/// What a render did. Tetrahedra "touched" had at least one ray walked through them; "skipped"
+/// none (no pixel ray crosses them, or they are transparent);
+/// of those, "freed at once" cost only their classification: proven unreachable (outside the
+/// view or between pixel centres) or transparent. touched + skipped = decoded. "forced"
 /// were processed at the end without being ready (visibility cycles, degenerate cases).
-/// "transparent" tetrahedra have zero opacity over their whole scalar range: rays walk through
-/// them without integrating (they are counted whether or not a ray reached them).
+/// "transparent" tetrahedra have zero opacity over their whole scalar range: like unreachable
+/// ones they are never kept; a ray's visible run ends on their faces and a new one starts past
+/// them ("raysSpawned": walkers started on faces shared with a transparent tetrahedron).
 struct RenderCounters {
   uint64_t tetsDecoded = 0, tetsTouched = 0, tetsSkipped = 0, tetsFreedAtOnce = 0, tetsForced = 0;
   uint64_t tetsTransparent = 0;
   uint64_t peakLiveTets = 0, peakLiveFaces = 0, peakRaysInFlight = 0, peakBytes = 0;
   uint64_t segments = 0, pieces = 0;
-  uint64_t raysDropped = 0; // subsegments that could not be continued (must be 0; tested)
+  uint64_t raysSpawned = 0;
+  uint64_t raysDropped = 0; // walkers that could not be continued (must be 0; tested)
   double firstPartialSeconds = 0, totalSeconds = 0;
 };
 

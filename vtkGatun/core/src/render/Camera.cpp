@@ -80,4 +80,42 @@ bool ViewFrame::toPixel(const double c[3], double& px, double& py) const {
   return true;
 }
 
+bool ViewFrame::screenBox(const double (*c)[3], int n, double box[4]) const {
+  box[0] = box[2] = 1e300;
+  box[1] = box[3] = -1e300;
+  int ahead = 0, behind = 0;
+  for (int k = 0; k < n; ++k) {
+    double x, y;
+    if (!toPixel(c[k], x, y)) return false;
+    if (!Parallel) (depth(c[k]) > 0 ? ahead : behind) += 1;
+    box[0] = std::min(box[0], x);
+    box[1] = std::max(box[1], x);
+    box[2] = std::min(box[2], y);
+    box[3] = std::max(box[3], y);
+  }
+  return !(ahead && behind);
+}
+
+bool ViewFrame::pixelsOf(const double box[4], bool bounded, int rowLo, int rowHi, int& i0, int& i1, int& j0,
+                         int& j1) const {
+  // Clamp in double first: boxes of triangles near the eye's plane are huge (or infinite).
+  auto clampIndex = [](double v, int hi) { return int(std::max(-1.0, std::min(double(hi) + 1.0, v))); };
+  const double lo[2] = {bounded ? box[0] : -1e300, bounded ? box[2] : -1e300};
+  const double hi[2] = {bounded ? box[1] : 1e300, bounded ? box[3] : 1e300};
+  i0 = std::max(0, clampIndex(std::ceil(lo[0] - 0.5), width) - 1);
+  i1 = std::min(width - 1, clampIndex(std::floor(hi[0] - 0.5), width) + 1);
+  j0 = std::max(rowLo, clampIndex(std::ceil(lo[1] - 0.5), height) - 1);
+  j1 = std::min(rowHi - 1, clampIndex(std::floor(hi[1] - 0.5), height) + 1);
+  return i0 <= i1 && j0 <= j1;
+}
+
+bool ViewFrame::crossing(int i, int j, const uint32_t ids[3], const double* const c[3], const double sv[3], double& t,
+                         double& s) const {
+  double w[3];
+  if (!crossTriangle(*this, X(i), Y(j), ids, c, w)) return false;
+  t = rayT(i, j, w[0] * c[0][2] + w[1] * c[1][2] + w[2] * c[2][2]);
+  s = w[0] * sv[0] + w[1] * sv[1] + w[2] * sv[2];
+  return true;
+}
+
 } // namespace gatun

@@ -55,6 +55,16 @@ public:
   /// in the eye's plane (perspective), where it has none.
   bool toPixel(const double c[3], double& px, double& py) const;
   bool parallel() const { return Parallel; }
+  /// Pixel-space box (xmin, xmax, ymin, ymax) of the projection of n camera-space points; false
+  /// when it is unbounded (the points meet or straddle the eye's plane).
+  bool screenBox(const double (*c)[3], int n, double box[4]) const;
+  /// The pixels whose centres a triangle with this box may hold (a pixel of margin; all of the
+  /// image when unbounded), clipped to the image and to rows [rowLo, rowHi).
+  bool pixelsOf(const double box[4], bool bounded, int rowLo, int rowHi, int& i0, int& i1, int& j0, int& j1) const;
+  /// Where pixel (i, j)'s ray crosses triangle (ids, c) with scalars sv: ray parameter t and the
+  /// interpolated scalar s; false when it does not.
+  bool crossing(int i, int j, const uint32_t ids[3], const double* const c[3], const double sv[3], double& t,
+                double& s) const;
   /// Depth of a camera-space point with respect to the eye's plane (perspective), for telling
   /// points in front of the eye from points behind it.
   static double depth(const double c[3]) { return c[2]; }

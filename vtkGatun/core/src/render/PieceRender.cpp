@@ -60,6 +60,7 @@ void accumulate(const RenderCounters& c, RenderCounters& t) {
   t.segments += c.segments;
   t.pieces += c.pieces;
   t.raysDropped += c.raysDropped;
+  t.raysSpawned += c.raysSpawned;
 }
 
 } // namespace

@@ -71,23 +71,6 @@ double StreamingRayCaster::scalarOf(uint32_t v) const {
 
 // ---- boundary projection ------------------------------------------------------------------
 
-/// Pixel-space box of the central (or parallel) projection of n camera-space points; false when
-/// it is unbounded (the points meet or straddle the eye's plane).
-bool StreamingRayCaster::screenBox(const double (*c)[3], int n, double& xmin, double& xmax, double& ymin,
-                                   double& ymax) const {
-  int ahead = 0, behind = 0;
-  for (int k = 0; k < n; ++k) {
-    double x, y;
-    if (!View.toPixel(c[k], x, y)) return false;
-    if (!View.parallel()) (ViewFrame::depth(c[k]) > 0 ? ahead : behind) += 1;
-    xmin = std::min(xmin, x);
-    xmax = std::max(xmax, x);
-    ymin = std::min(ymin, y);
-    ymax = std::max(ymax, y);
-  }
-  return !(ahead && behind);
-}
-
 void StreamingRayCaster::addBoundaryCrossings(uint32_t face, std::vector<Crossing>& out) const {
   const uint32_t* v = &Stream.boundaryFaces()[3 * size_t(face)];
   double c[3][3], sv[3];
@@ -100,24 +83,15 @@ void StreamingRayCaster::addBoundaryCrossings(uint32_t face, std::vector<Crossin
   // Crossings are taken along the whole line of each pixel ray, behind its origin too, so that
   // every segment starts and ends on the boundary (see TileCaster::setup). Screen box: the
   // projection of the triangle, which is bounded unless the triangle meets the plane of the eye.
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  if (!screenBox(c, 3, xmin, xmax, ymin, ymax)) {
-    xmin = ymin = -1e300;
-    xmax = ymax = 1e300;
-  }
-  // Clamp in double first: boxes of triangles near the eye's plane are huge (or infinite).
-  const int i0 = std::max(0, clampIndex(std::ceil(xmin - 0.5), Cam.width) - 1);
-  const int i1 = std::min(Cam.width - 1, clampIndex(std::floor(xmax - 0.5), Cam.width) + 1);
-  const int j0 = std::max(0, clampIndex(std::ceil(ymin - 0.5), Cam.height) - 1);
-  const int j1 = std::min(Cam.height - 1, clampIndex(std::floor(ymax - 0.5), Cam.height) + 1);
+  double box[4];
+  const bool bounded = View.screenBox(c, 3, box);
+  int i0, i1, j0, j1;
+  if (!View.pixelsOf(box, bounded, 0, Cam.height, i0, i1, j0, j1)) return;
   const double* cc[3] = {c[0], c[1], c[2]};
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
-      double w[3];
-      if (!crossTriangle(View, View.X(i), View.Y(j), v, cc, w)) continue;
-      const double z = w[0] * c[0][2] + w[1] * c[1][2] + w[2] * c[2][2];
-      out.push_back({uint32_t(j) * uint32_t(Cam.width) + uint32_t(i), face, View.rayT(i, j, z),
-                     w[0] * sv[0] + w[1] * sv[1] + w[2] * sv[2]});
+      double t, s;
+      if (View.crossing(i, j, v, cc, sv, t, s)) out.push_back({uint32_t(j) * uint32_t(Cam.width) + uint32_t(i), face, t, s});
     }
 }
 
@@ -218,8 +192,8 @@ void StreamingRayCaster::fill(DecodedTet& d) {
     raw |= d.st.face[k].kind == FaceKind::None;
   }
   classify(d.c, d.groupPlus, d.groupMinus);
-  double box[4] = {1e300, -1e300, 1e300, -1e300};
-  const bool bounded = screenBox(d.c, 4, box[0], box[1], box[2], box[3]);
+  double box[4];
+  const bool bounded = View.screenBox(d.c, 4, box);
   d.unreachable = raw || reachesNoPixel(d.st.v, d.c, bounded, box);
   // The rows whose centres the box may hold, a row of margin either side.
   d.rowLo = bounded ? clampIndex(std::floor(box[2] - 0.5) - 1, Cam.height) : INT_MIN;
@@ -235,7 +209,7 @@ void StreamingRayCaster::fill(DecodedTet& d) {
       d.token[k] = kind == FaceKind::Earlier || kind == FaceKind::Later ? d.st.face[k].slot : kNone;
     }
   ++Decoded;
-  Unreachable += d.unreachable ? 1 : 0;
+  FreedAtOnce += d.unreachable || d.transparent ? 1 : 0; // no band keeps either
   Transparent += d.transparent ? 1 : 0;
 }
 
@@ -358,6 +332,7 @@ void StreamingRayCaster::gather(const std::vector<std::unique_ptr<TileCaster>>& 
     c.segments += k.segments;
     c.pieces += k.pieces;
     c.raysDropped += k.raysDropped;
+    c.raysSpawned += b->spawned();
     if (k.firstPartialSeconds > 0 && (first || k.firstPartialSeconds < c.firstPartialSeconds)) {
       c.firstPartialSeconds = k.firstPartialSeconds;
       first = false;
@@ -369,7 +344,7 @@ void StreamingRayCaster::gather(const std::vector<std::unique_ptr<TileCaster>>& 
   }
   c.tetsDecoded = Decoded;
   c.tetsSkipped = Decoded - c.tetsTouched;
-  c.tetsFreedAtOnce = Unreachable;
+  c.tetsFreedAtOnce = FreedAtOnce;
   c.tetsTransparent = Transparent;
   StreamBytes = std::max(StreamBytes.load(), Stream.peakWorkingSetBytes());
   c.peakBytes += StreamBytes.load() + RingBytes + Touched.size() * 8 + Limit.capacity() * 4;

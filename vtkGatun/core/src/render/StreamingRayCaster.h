@@ -30,7 +30,6 @@ private:
   // decoding side, per tetrahedron
   void fill(DecodedTet& d);
   void classify(const double (*c)[3], uint8_t& plus, uint8_t& minus) const;
-  bool screenBox(const double (*c)[3], int n, double& xmin, double& xmax, double& ymin, double& ymax) const;
   bool reachesNoPixel(const uint32_t v[4], const double (*c)[3], bool bounded, const double box[4]) const;
   double scalarOf(uint32_t v) const;
   // casting
@@ -47,7 +46,7 @@ private:
   ViewFrame View;
   std::vector<float> Limit;            // per pixel ray length (far plane or opaque depth)
   std::vector<std::atomic<uint64_t>> Touched; // one bit per tetrahedron, with several bands
-  uint64_t Decoded = 0, Unreachable = 0, Transparent = 0; // decoding side
+  uint64_t Decoded = 0, FreedAtOnce = 0, Transparent = 0; // decoding side
   uint64_t RingBytes = 0;
   std::chrono::steady_clock::time_point Start;
   bool Cancelled = false;

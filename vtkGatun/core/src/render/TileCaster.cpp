@@ -15,6 +15,8 @@ const int kEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
 // TokenFace entry of an interior face whose first side no ray of the band crosses: that side is
 // already done, and no face is kept for it.
 constexpr uint32_t kClosed = 0xFFFFFFFEu;
+// ... whose first side was transparent: the other side's walkers start on it.
+constexpr uint32_t kTransparent = 0xFFFFFFFDu;
 
 } // namespace
 
@@ -31,12 +33,11 @@ void TileCaster::setup(const Crossing* begin, const Crossing* end) {
   const uint32_t npix = uint32_t(Row1 - Row0) * W;
   const size_t n = size_t(end - begin);
   Rays.reserve(n);
-  std::vector<uint32_t> firstSegment;
-  firstSegment.reserve(n / 2);
-  auto addRay = [&](const Crossing& c) {
+  auto addRay = [&](const Crossing& c, int8_t dir) {
     SubRay r;
-    r.t = c.t;
+    r.t = r.t0 = c.t;
     r.s = c.s;
+    r.dir = dir;
     r.face = c.face;
     r.i = uint16_t(c.pixel % W);
     r.j = uint16_t(c.pixel / W);
@@ -55,22 +56,18 @@ void TileCaster::setup(const Crossing* begin, const Crossing* end) {
     // which the readiness argument needs.
     for (const Crossing* k = i; k + 1 < j; k += 2) {
       if (k[1].t <= 0 || k[0].t >= lim) continue; // wholly behind the origin or beyond the limit
-      firstSegment.push_back(i->pixel - base);
-      if (X.opt.segments) SegmentEntry.push_back(k[0].t);
-      addRay(k[0]); // front subsegment 2s
-      addRay(k[1]); // back subsegment 2s + 1
+      addRay(k[0], 1);  // from the front
+      addRay(k[1], -1); // from the back
     }
     i = j;
   }
-  // first[p]: index of band pixel p's first segment; a pixel's segments end where the next one's begin.
-  std::vector<uint32_t> first(npix + 1, uint32_t(firstSegment.size()));
-  for (uint32_t s = uint32_t(firstSegment.size()); s-- > 0;) first[firstSegment[s]] = s;
-  for (uint32_t p = npix; p-- > 0;)
-    if (first[p] > first[p + 1]) first[p] = first[p + 1];
-  PixelSegments.swap(first);
+  FirstSpawned = uint32_t(Rays.size());
+  PixelStamp.assign(npix, 0);
+  PixelRay.assign(npix, kNone);
   RaysInFlight = Rays.size();
-  C.segments = firstSegment.size();
+  C.segments = Rays.size() / 2;
   C.peakRaysInFlight = RaysInFlight;
+  (void)base;
 }
 
 // ---- faces and tetrahedra -----------------------------------------------------------------
@@ -118,7 +115,8 @@ uint32_t TileCaster::hookFace(uint32_t tet, int k, const DecodedTet& d) {
       break;
     case FaceKind::Earlier:
       if (d.token[k] != kNone) id = TokenFace[d.token[k]];
-      if (id == kClosed) {
+      if (id == kClosed || id == kTransparent) {
+        if (id == kTransparent) SpawnFaces |= uint8_t(1 << k);
         id = kNone;
         closed = true;
       }
@@ -134,6 +132,7 @@ uint32_t TileCaster::hookFace(uint32_t tet, int k, const DecodedTet& d) {
       if (j != k) v[n++] = st.v[j];
     id = newFace(v, false);
     if (closed) Faces[id].sidesDone = 1;
+    Faces[id].transparentSide = (SpawnFaces >> k) & 1;
     if (st.face[k].kind == FaceKind::Later) TokenFace[d.token[k]] = id;
   }
   LiveFace& f = Faces[id];
@@ -152,26 +151,85 @@ bool TileCaster::ready(const LiveTet& t) const {
   return (t.groupPlus && (t.groupPlus & ~processed) == 0) || (t.groupMinus && (t.groupMinus & ~processed) == 0);
 }
 
-/// A tetrahedron no ray of the band crosses: it costs its faces' bookkeeping and nothing else
-/// (no record, no face of its own). Its sides are done at once.
-void TileCaster::closeSides(const DecodedTet& d) {
+/// A tetrahedron no ray of the band crosses, or a transparent one: it costs its faces'
+/// bookkeeping and nothing else (no record, no face of its own). Its sides are done at once.
+/// Next to a transparent one, walkers end (those on its faces), or start (into the tetrahedron
+/// on the other side, if that one is not processed yet: later, it is when it arrives).
+void TileCaster::closeSides(const DecodedTet& d, bool transparent) {
   for (int n = 0; n < 4; ++n) {
     const int k = d.laterLast[n]; // Earlier faces first, as in admit()
     const uint32_t token = d.token[k];
     switch (d.st.face[k].kind) {
-      case FaceKind::Boundary:
-        finishSide(uint32_t(d.st.face[k].id), kNone);
+      case FaceKind::Boundary: {
+        const uint32_t fid = uint32_t(d.st.face[k].id);
+        if (transparent) endAttached(fid);
+        finishSide(fid, kNone);
         break;
-      case FaceKind::Earlier:
-        if (token != kNone && TokenFace[token] != kClosed && TokenFace[token] != kNone) finishSide(TokenFace[token], kNone);
+      }
+      case FaceKind::Earlier: {
+        const uint32_t fid = token != kNone ? TokenFace[token] : kNone;
+        if (fid == kNone || fid == kClosed || fid == kTransparent) break;
+        if (transparent) {
+          endAttached(fid);
+          Faces[fid].transparentSide = true;
+          for (uint32_t t : Faces[fid].tet)
+            if (t != kNone && Tets[t].alive && !Tets[t].resident)
+              for (int q = 0; q < 4; ++q)
+                if (Tets[t].face[q] == fid) spawn(fid, t, q);
+        }
+        finishSide(fid, kNone);
         break;
+      }
       case FaceKind::Later:
         if (token >= TokenFace.size()) TokenFace.resize(std::max<size_t>(2 * TokenFace.size(), token + 1), kNone);
-        TokenFace[token] = kClosed;
+        TokenFace[token] = transparent ? kTransparent : kClosed;
         break;
       case FaceKind::None: break;
     }
   }
+}
+
+/// Walkers on face k of tetrahedron `into`, entering it, one per pixel ray of the band that
+/// crosses the face: the runs that start next to a transparent tetrahedron.
+void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
+  const LiveTet& t = Tets[into];
+  const int* fv = kFace[k];
+  const uint32_t ids[3] = {t.v[fv[0]], t.v[fv[1]], t.v[fv[2]]};
+  const double* c[3] = {t.c[fv[0]], t.c[fv[1]], t.c[fv[2]]};
+  const double sv[3] = {t.s[fv[0]], t.s[fv[1]], t.s[fv[2]]};
+  // The face's normal towards the tetrahedron's fourth vertex: a ray enters the tetrahedron
+  // going forward (dir +1) where its direction has a positive component along it.
+  const double e1[3] = {c[1][0] - c[0][0], c[1][1] - c[0][1], c[1][2] - c[0][2]};
+  const double e2[3] = {c[2][0] - c[0][0], c[2][1] - c[0][1], c[2][2] - c[0][2]};
+  const double e3[3] = {t.c[k][0] - c[0][0], t.c[k][1] - c[0][1], t.c[k][2] - c[0][2]};
+  double nrm[3];
+  cross(e1, e2, nrm);
+  if (dot(nrm, e3) < 0)
+    for (double& x : nrm) x = -x;
+  const double corners[3][3] = {{c[0][0], c[0][1], c[0][2]}, {c[1][0], c[1][1], c[1][2]}, {c[2][0], c[2][1], c[2][2]}};
+  double box[4];
+  const bool bounded = X.view.screenBox(corners, 3, box);
+  int i0, i1, j0, j1;
+  if (!X.view.pixelsOf(box, bounded, Row0, Row1, i0, i1, j0, j1)) return;
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      SubRay r;
+      if (!X.view.crossing(i, j, ids, c, sv, r.t, r.s)) continue;
+      const double along = X.view.parallel() ? nrm[2] : nrm[0] * X.view.X(i) + nrm[1] * X.view.Y(j) + nrm[2];
+      if (along == 0) continue; // in the face's plane: the ray does not enter through it
+      r.t0 = r.t;
+      r.dir = along > 0 ? 1 : -1;
+      r.face = fid;
+      r.i = uint16_t(i);
+      r.j = uint16_t(j);
+      r.next = Faces[fid].rays;
+      Faces[fid].rays = uint32_t(Rays.size());
+      // Grow by a quarter, not double: the walkers are the largest thing the engine holds.
+      if (Rays.size() == Rays.capacity()) Rays.reserve(Rays.size() + Rays.size() / 4 + 1024);
+      Rays.push_back(r);
+      ++Spawned;
+      C.peakRaysInFlight = std::max<uint64_t>(C.peakRaysInFlight, ++RaysInFlight);
+    }
 }
 
 uint32_t TileCaster::admit(const DecodedTet& dt) {
@@ -196,11 +254,13 @@ uint32_t TileCaster::admit(const DecodedTet& dt) {
   }
   t.groupPlus = dt.groupPlus;
   t.groupMinus = dt.groupMinus;
-  t.transparent = dt.transparent;
   // Earlier faces first: a Later face of this tetrahedron may reuse the slot of one it closes.
+  SpawnFaces = 0;
   for (int pass = 0; pass < 2; ++pass)
     for (int k = 0; k < 4; ++k)
       if ((st.face[k].kind == FaceKind::Later) == (pass == 1)) Tets[id].face[k] = hookFace(id, k, dt);
+  for (int k = 0; k < 4; ++k)
+    if ((SpawnFaces >> k) & 1) spawn(Tets[id].face[k], id, k);
   if (ready(Tets[id])) {
     Tets[id].queued = true;
     Queue.push_back(id);
@@ -266,6 +326,14 @@ void TileCaster::finishRay(uint32_t r) {
   }
 }
 
+void TileCaster::endRay(uint32_t r) { finishRay(r); }
+
+void TileCaster::endAttached(uint32_t fid) {
+  for (uint32_t r = Faces[fid].rays; r != kNone; r = Rays[r].next)
+    if (!Rays[r].done) endRay(r);
+  Faces[fid].rays = kNone;
+}
+
 /// The tetrahedron's six edge lines, each for its endpoints in vertex-id order; bit e of `flip`
 /// set where that order is the reverse of kEdge[e].
 void TileCaster::edges(const LiveTet& t, EdgeLine e[6], uint8_t& flip) const {
@@ -315,7 +383,7 @@ bool TileCaster::exitFace(const LiveTet& t, const EdgeLine e[6], uint8_t flip, d
 void TileCaster::advance(uint32_t r, uint32_t tid, const EdgeLine e[6], uint8_t flip) {
   SubRay& ray = Rays[r];
   const LiveTet& t = Tets[tid];
-  const int dir = (r & 1) ? -1 : 1;
+  const int dir = ray.dir;
   const uint32_t pixel = uint32_t(ray.j) * uint32_t(X.view.width) + ray.i;
   int k;
   double w[3];
@@ -332,10 +400,10 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const EdgeLine e[6], uint8_t 
   const double s0 = X.cellData ? t.s[0] : ray.s; // cell scalars: the tetrahedron's own value
   if (dir > 0) {
     tx = std::max(tx, ray.t);
-    if (!t.transparent) deliver(r, pixel, 1, s0, sx, ray.t, tx);
+    deliver(r, pixel, 1, s0, sx, ray.t, tx);
   } else {
     tx = std::min(tx, ray.t);
-    if (!t.transparent) deliver(r, pixel, -1, sx, s0, tx, ray.t);
+    deliver(r, pixel, -1, sx, s0, tx, ray.t);
   }
   ray.t = tx;
   ray.s = sx;
@@ -353,9 +421,10 @@ void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid) {
   SubRay& f = Rays[fr];
   SubRay& b = Rays[br];
   const double sf = X.cellData ? Tets[tid].s[0] : f.s, sb = X.cellData ? Tets[tid].s[0] : b.s;
-  if (b.t > f.t && !Tets[tid].transparent)
-    deliver(fr, uint32_t(f.j) * uint32_t(X.view.width) + f.i, 1, sf, sb, f.t, b.t);
+  if (b.t > f.t) deliver(fr, uint32_t(f.j) * uint32_t(X.view.width) + f.i, 1, sf, sb, f.t, b.t);
   ++C.pieces;
+  f.mate = br;
+  b.mate = fr;
   finishRay(fr);
   finishRay(br);
 }
@@ -388,6 +457,10 @@ void TileCaster::deliver(uint32_t r, uint32_t pixel, int dir, double s0, double 
 
 void TileCaster::attach(uint32_t r, uint32_t fid) {
   LiveFace& f = Faces[fid];
+  if (f.transparentSide) { // the run ends: what lies beyond is transparent
+    endRay(r);
+    return;
+  }
   if (f.sidesDone > 0) {
     // The far side is already processed: legal only for a resident tetrahedron while draining.
     uint32_t far = kNone;
@@ -427,15 +500,24 @@ void TileCaster::process(uint32_t tid) {
   EdgeLine e[6];
   uint8_t flip = 0;
   if (!taken.empty()) edges(t, e, flip);
+  // Two walkers of one pixel in one tetrahedron are the two ends of one run (a line crosses a
+  // tetrahedron once), coming from opposite sides: they meet here.
+  const uint32_t W = uint32_t(X.view.width), base = uint32_t(Row0) * W;
   for (uint32_t r : taken) {
     if (Rays[r].done) continue;
-    const uint32_t p = r ^ 1u;
-    if (Rays[p].stamp == Stamp && !Rays[p].done) {
-      (r & 1) == 0 ? meet(r, p, tid) : meet(p, r, tid);
-      continue;
+    const uint32_t pix = uint32_t(Rays[r].j) * W + Rays[r].i - base;
+    if (PixelStamp[pix] == Stamp) {
+      const uint32_t o = PixelRay[pix];
+      if (!Rays[o].done && Rays[o].dir != Rays[r].dir) {
+        Rays[r].dir > 0 ? meet(r, o, tid) : meet(o, r, tid);
+        continue;
+      }
     }
-    advance(r, tid, e, flip);
+    PixelStamp[pix] = Stamp;
+    PixelRay[pix] = r;
   }
+  for (uint32_t r : taken)
+    if (!Rays[r].done) advance(r, tid, e, flip);
   // Draining: continue through resident tetrahedra. Inconsistent sides in a degenerate
   // configuration could send a ray back and forth; the bound turns that into a dropped ray.
   const size_t bound = 4 * Tets.size() + 1024;
@@ -468,7 +550,8 @@ void TileCaster::drainQueue() {
 
 void TileCaster::consume(const DecodedTet& d) {
   ++Consumed;
-  if (d.unreachable || d.rowHi < Row0 || d.rowLo >= Row1) closeSides(d);
+  if (d.unreachable || d.rowHi < Row0 || d.rowLo >= Row1) closeSides(d, false);
+  else if (d.transparent) closeSides(d, true);
   else admit(d);
   drainQueue();
   if ((Consumed & 4095) == 0) sample();
@@ -498,24 +581,59 @@ void TileCaster::finish() {
         finishRay(r);
       }
   C.raysDropped = Dropped;
+  buildRuns();
+}
+
+/// Every pixel's visible runs, front to back: a walker from the front with the one it met (or
+/// alone), or a walker from the back that met nobody. Runs without colour are left out.
+void TileCaster::buildRuns() {
+  const uint32_t W = uint32_t(X.view.width), base = uint32_t(Row0) * W;
+  const uint32_t npix = uint32_t(Row1 - Row0) * W;
+  // Walkers by pixel (counting sort; the boundary's are in order already, spawned ones not).
+  std::vector<uint32_t> first(npix + 1, 0), order(Rays.size());
+  for (const SubRay& r : Rays) ++first[uint32_t(r.j) * W + r.i - base + 1];
+  for (uint32_t p = 0; p < npix; ++p) first[p + 1] += first[p];
+  {
+    std::vector<uint32_t> at(first.begin(), first.end() - 1);
+    for (uint32_t r = 0; r < Rays.size(); ++r) order[at[uint32_t(Rays[r].j) * W + Rays[r].i - base]++] = r;
+  }
+  PixelRuns.assign(npix + 1, 0);
+  std::vector<std::pair<double, Rgba>> runs;
+  auto colour = [&](uint32_t r) { const float* c = Rays[r].acc; return Rgba{c[0], c[1], c[2], c[3]}; };
+  for (uint32_t p = 0; p < npix; ++p) {
+    runs.clear();
+    for (uint32_t k = first[p]; k < first[p + 1]; ++k) {
+      const SubRay& w = Rays[order[k]];
+      if (w.dir < 0 && w.mate != kNone) continue; // with its front walker
+      Rgba c = colour(order[k]);
+      if (w.dir > 0 && w.mate != kNone) c.over(colour(w.mate));
+      if (c.r == 0 && c.g == 0 && c.b == 0 && c.a == 0) continue;
+      runs.emplace_back(w.dir > 0 ? w.t0 : w.t, c);
+    }
+    std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    PixelRuns[p] = uint32_t(RunEntry.size());
+    for (const auto& run : runs) {
+      RunEntry.push_back(run.first);
+      RunColour.push_back(Rgba4{{float(run.second.r), float(run.second.g), float(run.second.b), float(run.second.a)}});
+    }
+  }
+  PixelRuns[npix] = uint32_t(RunEntry.size());
+  std::vector<SubRay>().swap(Rays); // composited: only the runs are needed now
 }
 
 // ---- output -------------------------------------------------------------------------------
 
 void TileCaster::compose(Image& image, SegmentImage* out, uint32_t base) const {
   const uint32_t W = uint32_t(X.view.width), first = uint32_t(Row0) * W;
-  auto colour = [&](size_t r) { const float* c = Rays[r].acc; return Rgba{c[0], c[1], c[2], c[3]}; };
-  for (uint32_t p = 0; p + 1 < PixelSegments.size(); ++p) {
+  for (uint32_t p = 0; p + 1 < PixelRuns.size(); ++p) {
     Rgba px;
-    if (out) out->first[first + p] = base + PixelSegments[p];
-    for (uint32_t s = PixelSegments[p]; s < PixelSegments[p + 1]; ++s) {
-      Rgba seg = colour(2 * size_t(s));
-      seg.over(colour(2 * size_t(s) + 1));
-      px.over(seg);
+    if (out) out->first[first + p] = base + PixelRuns[p];
+    for (uint32_t s = PixelRuns[p]; s < PixelRuns[p + 1]; ++s) {
+      const float* c = RunColour[s].c;
+      px.over(Rgba{c[0], c[1], c[2], c[3]});
       if (out) {
-        float* o = &out->rgba[size_t(base + s) * 4];
-        o[0] = float(seg.r); o[1] = float(seg.g); o[2] = float(seg.b); o[3] = float(seg.a);
-        out->entry[base + s] = SegmentEntry[s];
+        std::memcpy(&out->rgba[size_t(base + s) * 4], c, 4 * sizeof(float));
+        out->entry[base + s] = RunEntry[s];
       }
     }
     float* o = &image.rgba[size_t(first + p) * 4];
@@ -524,8 +642,8 @@ void TileCaster::compose(Image& image, SegmentImage* out, uint32_t base) const {
 }
 
 uint64_t TileCaster::bytes() const {
-  return Rays.capacity() * sizeof(SubRay) + PixelSegments.capacity() * 4 +
-         SegmentEntry.capacity() * 8 + Faces.capacity() * sizeof(LiveFace) + Tets.capacity() * sizeof(LiveTet) +
+  return Rays.capacity() * sizeof(SubRay) + (PixelStamp.capacity() + PixelRay.capacity()) * 4 +
+         Faces.capacity() * sizeof(LiveFace) + Tets.capacity() * sizeof(LiveTet) +
          TokenFace.capacity() * 4 + (FreeFaces.capacity() + FreeTets.capacity() + Queue.capacity()) * 4;
 }
 

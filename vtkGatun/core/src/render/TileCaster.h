@@ -31,18 +31,24 @@ struct DecodedTet {
   bool transparent;
 };
 
-/// A subsegment: one end of a segment (a stretch of a ray inside the mesh) walking towards the
-/// other end, front to back or back to front. Subsegments come in pairs: the front one of segment
-/// s is 2s, the back one 2s + 1, so the segment, the partner and the direction are all implied
-/// by the index. One cache line, colour included: rays are visited in decode order, i.e. all
-/// over the array, and every step then costs one cache miss.
+/// A walker: one end of a visible run of a ray (a stretch inside the mesh between two boundary
+/// faces, or between a boundary face and a face shared with a transparent tetrahedron, or
+/// between two such faces) walking towards the other end, front to back (dir +1) or back to
+/// front (dir -1). The two walkers of a run meet in the middle; one that reaches the far end
+/// alone covers the run by itself. The walkers that start on the boundary are set up first, in
+/// pairs per segment; those that start next to transparent tetrahedra are spawned when both
+/// sides of their face are known. One cache line, colour included: rays are visited in decode
+/// order, i.e. all over the array, and every step then costs one cache miss.
 struct alignas(64) SubRay {
   uint32_t next = kNone;  // next ray attached to the same face
   uint32_t stamp = 0;     // processing round that took it
   uint32_t face = kNone;  // face it is attached to
-  uint16_t i = 0, j = 0;  // its pixel
+  uint32_t mate = kNone;  // the walker it met, the other end of its run
   double t = 0, s = 0;    // position along the ray and scalar there
+  double t0 = 0;          // where it started
   float acc[4] = {0, 0, 0, 0}; // premultiplied RGBA: front ones composited over, back ones under
+  uint16_t i = 0, j = 0;  // its pixel
+  int8_t dir = 1;
   bool done = false;
 };
 static_assert(sizeof(SubRay) == 64, "a subsegment should fill one cache line");
@@ -55,6 +61,7 @@ struct LiveFace {
   uint32_t rays = kNone;       // head of the attached list
   uint8_t sidesDone = 0;       // tetrahedra on it that are processed (or skipped)
   bool boundary = false;
+  bool transparentSide = false; // one side is transparent: walkers end here, or start here
   bool processed() const { return boundary || sidesDone > 0; }
 };
 
@@ -66,7 +73,10 @@ struct LiveTet {
   double s[4];
   uint8_t groupPlus = 0, groupMinus = 0; // faces by sign of projected area (radix-3 table)
   bool queued = false, resident = false, alive = false;
-  bool transparent = false; // zero opacity over its scalar range: rays pass without integrating
+};
+
+struct Rgba4 {
+  float c[4];
 };
 
 /// A boundary crossing of a pixel ray: where one of its subsegments starts.
@@ -101,17 +111,19 @@ public:
   void finish();
   /// The band's pixels and segments into the whole image (segments: from `segmentBase` on).
   void compose(Image& image, SegmentImage* segments, uint32_t segmentBase) const;
-  uint32_t segmentCount() const { return uint32_t(Rays.size() / 2); }
+  /// Visible runs of the band's rays (after finish()), the unit of compositing.
+  uint32_t segmentCount() const { return uint32_t(RunEntry.size()); }
   /// Counters of this band (tetsDecoded / touched / skipped are the caller's).
   const RenderCounters& counters() const { return C; }
   uint64_t dropped() const { return Dropped; }
+  uint64_t spawned() const { return Spawned; }
   uint64_t bytes() const;
   std::chrono::steady_clock::time_point start;
   int row0() const { return Row0; }
 
 private:
   uint32_t admit(const DecodedTet& t);
-  void closeSides(const DecodedTet& d); // a tetrahedron no ray of the band crosses
+  void closeSides(const DecodedTet& d, bool transparent); // no ray of the band crosses it, or transparent
   uint32_t hookFace(uint32_t tet, int k, const DecodedTet& d);
   bool ready(const LiveTet& t) const;
   void wait(uint32_t tet);
@@ -124,6 +136,10 @@ private:
   void advance(uint32_t ray, uint32_t tet, const EdgeLine e[6], uint8_t flip);
   void meet(uint32_t front, uint32_t back, uint32_t tet);
   void finishRay(uint32_t ray);
+  void endRay(uint32_t ray); // its run ends here (next to a transparent tetrahedron)
+  void endAttached(uint32_t face);
+  void spawn(uint32_t face, uint32_t into, int k); // walkers on face k of tetrahedron `into`, entering it
+  void buildRuns();
   bool exitFace(const LiveTet& t, const EdgeLine e[6], uint8_t flip, double X, double Y, uint32_t entryFace, int dir,
                 int& k, double w[3]) const;
   void freeTet(uint32_t tet);
@@ -136,8 +152,11 @@ private:
   const CastContext& X;
   int Row0, Row1;
   std::vector<SubRay> Rays;
-  std::vector<uint32_t> PixelSegments; // per band pixel: first segment; segments contiguous
-  std::vector<double> SegmentEntry;    // per segment, only for RenderOptions::segments
+  uint32_t FirstSpawned = 0;           // Rays before it: the boundary's, by pixel, in pairs
+  std::vector<uint32_t> PixelStamp, PixelRay; // per band pixel: which walker a tetrahedron took
+  std::vector<uint32_t> PixelRuns;     // per band pixel: first run (after finish())
+  std::vector<double> RunEntry;        // per run: where it starts along the ray
+  std::vector<Rgba4> RunColour;
   std::vector<LiveFace> Faces;
   std::vector<uint32_t> FreeFaces;
   std::vector<LiveTet> Tets;
@@ -147,7 +166,8 @@ private:
   std::vector<std::pair<uint32_t, uint32_t>> Walk; // (ray, resident tet) when draining
   std::vector<uint32_t> Taken;
   uint32_t Stamp = 0;
-  uint64_t LiveTetCount = 0, LiveFaceCount = 0, RaysInFlight = 0, Dropped = 0, Consumed = 0;
+  uint8_t SpawnFaces = 0; // admit(): faces whose other side was transparent
+  uint64_t LiveTetCount = 0, LiveFaceCount = 0, RaysInFlight = 0, Dropped = 0, Consumed = 0, Spawned = 0;
   bool FirstDone = false;
   RenderCounters C;
 };
