@@ -30,12 +30,13 @@ struct FileRun {
 };
 
 FileRun render(const std::vector<uint8_t>& bytes, const Camera& cam, bool cull = true,
-               const TransferFunction& tf = testTransferFunction(0.5)) {
+               const TransferFunction& tf = testTransferFunction(0.5), uint64_t maxWalkerBytes = 64 << 20) {
   FileRun run;
   StreamOptions so;
   so.pointArrays = {"s"};
   FileRenderOptions o;
   o.cullPieces = cull;
+  o.render.maxWalkerBytes = maxWalkerBytes;
   const Status s = renderFile(bytes.data(), bytes.size(), so, ScalarSelection{}, cam, tf, o,
                               run.image, &run.counters);
   EXPECT_TRUE(s.isOk()) << s.message();
@@ -104,6 +105,34 @@ TEST(PieceRender, CountersSumOverPieces) {
   EXPECT_EQ(b.tetsDecoded, a.tetsDecoded);
   EXPECT_EQ(b.tetsTouched + b.tetsSkipped, m.tetCount());
   EXPECT_EQ(b.raysDropped, 0u);
+}
+
+/// With a budget for the rays in flight below what the image needs, the file is rendered in
+/// slabs of rows, one pass each: the same image, a smaller peak, every pass decoding the file.
+TEST(PieceRender, SlabsKeepTheRaysWithinTheBudget) {
+  const Mesh m = warpedLattice();
+  const Camera cam = oblique(false);
+  for (uint32_t pieces : {1u, 4u}) {
+    SCOPED_TRACE(std::to_string(pieces) + " pieces");
+    const std::vector<uint8_t> bytes = encodeIn(m, pieces);
+    const FileRun whole = render(bytes, cam, false, testTransferFunction(0.5), 0);
+    const uint64_t rays = whole.counters.total.peakRaysInFlight;
+    ASSERT_GT(rays, 1000u);
+    const FileRun slabs = render(bytes, cam, false, testTransferFunction(0.5), rays * 64 / 5);
+    const ImageErrors e = compareImages(slabs.image, whole.image);
+    std::cout << "  " << pieces << " pieces, budget a fifth of the rays: " << slabs.counters.total.tetsDecoded
+              << " tetrahedra decoded (" << m.tetCount() << " in the mesh), peak rays " << slabs.counters.total.peakRaysInFlight << " of " << rays << ", vs one pass: "
+              << e.levels() << "\n";
+    EXPECT_EQ(e.nonFinite, 0u);
+    EXPECT_LE(e.maxAbsAll, 1e-5);
+    // One piece: five passes over it; four pieces: each piece has its own (smaller) peak, so
+    // some need fewer passes under the same budget.
+    if (pieces == 1) EXPECT_EQ(slabs.counters.total.tetsDecoded, 5 * m.tetCount());
+    else EXPECT_GT(slabs.counters.total.tetsDecoded, 2 * m.tetCount());
+    EXPECT_LT(slabs.counters.total.peakRaysInFlight, rays / 3);
+    EXPECT_EQ(slabs.counters.total.raysDropped, 0u);
+    EXPECT_EQ(slabs.counters.total.tetsTouched + slabs.counters.total.tetsSkipped, slabs.counters.total.tetsDecoded);
+  }
 }
 
 TEST(PieceRender, PiecesOutsideTheViewAreNotDecoded) {

@@ -2,6 +2,7 @@
 #include "gatun/PieceRender.h"
 
 #include "PiecedFile.h"
+#include "StreamingRayCaster.h"
 #include "VectorMath.h"
 
 #include <algorithm>
@@ -177,7 +178,11 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
       segments.emplace_back();
       ro.segments = &segments.back();
     }
-    if (st) st = renderStream(stream, scalar, camera, tf, ro, piece, &c);
+    const StreamReopener reopen = [&](std::unique_ptr<TetStream>& again) {
+      again.reset(new TetStream);
+      return again->open(streams[p].data, streams[p].size, arrays);
+    };
+    if (st) st = renderStream(stream, reopen, scalar, camera, tf, ro, piece, &c);
     if (!st) return info.pieces.empty() ? st : pieceError(p, st);
     if (total.piecesRendered == 0) total.total.firstPartialSeconds = c.firstPartialSeconds;
     ++total.piecesRendered;

@@ -55,15 +55,15 @@ struct BatchRing {
 
 StreamingRayCaster::StreamingRayCaster(TetStream& stream, const ScalarSelection& scalar, const Camera& camera,
                                        const TransferFunction& tf, const RenderOptions& options)
-    : Stream(stream), Scalar(scalar), Cam(camera), Tf(tf), Opt(options), View(camera) {}
+    : Cur(&stream), Scalar(scalar), Cam(camera), Tf(tf), Opt(options), View(camera) {}
 
 StreamingRayCaster::~StreamingRayCaster() = default;
 
 double StreamingRayCaster::scalarOf(uint32_t v) const {
-  if (Scalar.component >= 0) return Stream.pointValue(Scalar.which, v, uint32_t(Scalar.component));
+  if (Scalar.component >= 0) return Cur->pointValue(Scalar.which, v, uint32_t(Scalar.component));
   double m = 0;
-  for (uint32_t c = 0; c < Stream.pointComponents(Scalar.which); ++c) {
-    const double x = Stream.pointValue(Scalar.which, v, c);
+  for (uint32_t c = 0; c < Cur->pointComponents(Scalar.which); ++c) {
+    const double x = Cur->pointValue(Scalar.which, v, c);
     m += x * x;
   }
   return std::sqrt(m);
@@ -71,12 +71,13 @@ double StreamingRayCaster::scalarOf(uint32_t v) const {
 
 // ---- boundary projection ------------------------------------------------------------------
 
-void StreamingRayCaster::addBoundaryCrossings(uint32_t face, std::vector<Crossing>& out) const {
-  const uint32_t* v = &Stream.boundaryFaces()[3 * size_t(face)];
+template <typename Visit>
+void StreamingRayCaster::forEachCrossing(uint32_t face, int row0, int row1, Visit&& visit) const {
+  const uint32_t* v = &Cur->boundaryFaces()[3 * size_t(face)];
   double c[3][3], sv[3];
   for (int k = 0; k < 3; ++k) {
     double p[3];
-    Stream.position(v[k], p);
+    Cur->position(v[k], p);
     View.toCamera(p, c[k]);
     sv[k] = Scalar.cellData ? 0.0 : scalarOf(v[k]); // cell values come with the tetrahedron
   }
@@ -86,28 +87,50 @@ void StreamingRayCaster::addBoundaryCrossings(uint32_t face, std::vector<Crossin
   double box[4];
   const bool bounded = View.screenBox(c, 3, box);
   int i0, i1, j0, j1;
-  if (!View.pixelsOf(box, bounded, 0, Cam.height, i0, i1, j0, j1)) return;
+  if (!View.pixelsOf(box, bounded, row0, row1, i0, i1, j0, j1)) return;
   const double* cc[3] = {c[0], c[1], c[2]};
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
       double t, s;
-      if (View.crossing(i, j, v, cc, sv, t, s)) out.push_back({uint32_t(j) * uint32_t(Cam.width) + uint32_t(i), face, t, s});
+      if (View.crossing(i, j, v, cc, sv, t, s)) visit(Crossing{uint32_t(j) * uint32_t(Cam.width) + uint32_t(i), face, t, s});
     }
 }
 
-/// Every boundary crossing of every pixel ray, sorted by pixel, then along the ray.
-std::vector<Crossing> StreamingRayCaster::projectBoundary() const {
-  const uint32_t nb = uint32_t(Stream.boundaryFaces().size() / 3);
+/// Runs work(part) for part = 0 .. parts - 1, on that many threads (the first on this one).
+template <typename Work>
+void StreamingRayCaster::inParallel(int parts, Work&& work) const {
+  std::vector<std::thread> pool;
+  for (int part = 1; part < parts; ++part) pool.emplace_back(work, part);
+  work(0);
+  for (auto& th : pool) th.join();
+}
+
+/// Boundary crossings per image row: what slabs and bands are cut by.
+std::vector<uint64_t> StreamingRayCaster::crossingsPerRow() const {
+  const uint32_t nb = uint32_t(Cur->boundaryFaces().size() / 3);
+  const int nt = std::max(1, std::min(Opt.threads, 8));
+  std::vector<std::vector<uint64_t>> parts(size_t(nt), std::vector<uint64_t>(size_t(Cam.height), 0));
+  const uint32_t W = uint32_t(Cam.width);
+  inParallel(nt, [&](int part) {
+    for (uint32_t i = uint32_t(part); i < nb; i += uint32_t(nt))
+      forEachCrossing(i, 0, Cam.height, [&](const Crossing& c) { ++parts[size_t(part)][c.pixel / W]; });
+  });
+  for (int part = 1; part < nt; ++part)
+    for (size_t j = 0; j < parts[0].size(); ++j) parts[0][j] += parts[size_t(part)][j];
+  return parts[0];
+}
+
+/// Every boundary crossing of every pixel ray of rows [row0, row1), sorted by pixel, then
+/// along the ray.
+std::vector<Crossing> StreamingRayCaster::projectBoundary(int row0, int row1) const {
+  const uint32_t nb = uint32_t(Cur->boundaryFaces().size() / 3);
   // Back-projection splits over the threads (read-only on the stream).
   const int nt = std::max(1, std::min(Opt.threads, 8));
   std::vector<std::vector<Crossing>> parts(static_cast<size_t>(nt));
-  auto work = [&](int part) {
-    for (uint32_t i = uint32_t(part); i < nb; i += uint32_t(nt)) addBoundaryCrossings(i, parts[size_t(part)]);
-  };
-  std::vector<std::thread> pool;
-  for (int part = 1; part < nt; ++part) pool.emplace_back(work, part);
-  work(0);
-  for (auto& th : pool) th.join();
+  inParallel(nt, [&](int part) {
+    for (uint32_t i = uint32_t(part); i < nb; i += uint32_t(nt))
+      forEachCrossing(i, row0, row1, [&](const Crossing& c) { parts[size_t(part)].push_back(c); });
+  });
   // One buffer of the exact size, each part freed once copied: the crossings are the largest
   // thing of the setup, and growing them would double the peak.
   size_t total = 0;
@@ -124,20 +147,23 @@ std::vector<Crossing> StreamingRayCaster::projectBoundary() const {
   return crossings;
 }
 
-/// Row boundaries of `bands` bands with about as many boundary crossings each: the crossings
-/// count the subsegments, which is what a band's work grows with.
-std::vector<int> StreamingRayCaster::bandRows(const std::vector<Crossing>& crossings, int bands) const {
-  std::vector<int> rows{0};
-  const uint32_t W = uint32_t(Cam.width);
-  for (int b = 1; b < bands; ++b) {
-    const size_t target = crossings.size() * size_t(b) / size_t(bands);
-    int row = rows.back() + 1;
-    if (target > 0 && target < crossings.size()) row = std::max(row, int(crossings[target].pixel / W));
-    // Leave at least a row to every band still to come.
-    row = std::min(row, Cam.height - (bands - b));
+/// Cuts rows [row0, row1) into `parts` ranges with about as many crossings each (counts per row
+/// of the whole image): the crossings count the walkers, which is what the work and the memory
+/// grow with. Every range gets at least a row.
+std::vector<int> StreamingRayCaster::splitRows(const std::vector<uint64_t>& perRow, int row0, int row1, int parts) {
+  uint64_t total = 0;
+  for (int j = row0; j < row1; ++j) total += perRow[size_t(j)];
+  std::vector<int> rows{row0};
+  uint64_t seen = 0;
+  int j = row0;
+  for (int b = 1; b < parts; ++b) {
+    const uint64_t target = total * uint64_t(b) / uint64_t(parts);
+    while (j < row1 && seen + perRow[size_t(j)] <= target) seen += perRow[size_t(j++)];
+    const int row = std::max(rows.back() + 1, std::min(j, row1 - (parts - b)));
+    while (j < row) seen += perRow[size_t(j++)];
     rows.push_back(row);
   }
-  rows.push_back(Cam.height);
+  rows.push_back(row1);
   return rows;
 }
 
@@ -186,9 +212,9 @@ void StreamingRayCaster::fill(DecodedTet& d) {
   bool raw = false;
   for (int k = 0; k < 4; ++k) {
     double p[3];
-    Stream.position(d.st.v[k], p);
+    Cur->position(d.st.v[k], p);
     View.toCamera(p, d.c[k]);
-    d.s[k] = Scalar.cellData ? Stream.cellValue(Scalar.which, uint32_t(std::max(0, Scalar.component))) : scalarOf(d.st.v[k]);
+    d.s[k] = Scalar.cellData ? Cur->cellValue(Scalar.which, uint32_t(std::max(0, Scalar.component))) : scalarOf(d.st.v[k]);
     raw |= d.st.face[k].kind == FaceKind::None;
   }
   classify(d.c, d.groupPlus, d.groupMinus);
@@ -217,17 +243,18 @@ void StreamingRayCaster::fill(DecodedTet& d) {
 
 bool StreamingRayCaster::reportProgress(uint64_t consumed) {
   if ((consumed & 4095) != 0 || !Opt.progress) return true;
-  const uint64_t total = Stream.info().tets;
-  if (!Opt.progress(total ? double(consumed) / double(total) : 1.0)) Cancelled = true;
+  const uint64_t total = Cur->info().tets;
+  const double fraction = total ? double(consumed) / double(total) : 1.0;
+  if (!Opt.progress((double(Pass) + fraction) / double(Passes))) Cancelled = true;
   return !Cancelled;
 }
 
 void StreamingRayCaster::runSerial(TileCaster& band) {
   DecodedTet d;
   uint64_t consumed = 0;
-  while (Stream.next(d.st)) {
+  while (Cur->next(d.st)) {
     fill(d);
-    if ((Decoded & 4095) == 0) StreamBytes = std::max(StreamBytes.load(), Stream.workingSetBytes());
+    if ((Decoded & 4095) == 0) StreamBytes = std::max(StreamBytes.load(), Cur->workingSetBytes());
     band.consume(d);
     if (!reportProgress(++consumed)) break;
   }
@@ -246,13 +273,13 @@ void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& band
     DecodedTet d;
     bool more = true;
     while (more) {
-      more = Stream.next(d.st);
+      more = Cur->next(d.st);
       if (more) {
         fill(d);
         batch.push_back(d);
       }
       if (batch.size() == BatchRing::kBatch || (!more && !batch.empty())) {
-        const uint64_t ws = Stream.workingSetBytes();
+        const uint64_t ws = Cur->workingSetBytes();
         if (ws > StreamBytes) StreamBytes = ws;
         std::unique_lock<std::mutex> lock(ring.m);
         ring.cv.wait(lock, [&] { return ring.produced - ring.slowest() < BatchRing::kSlots || ring.stop; });
@@ -300,27 +327,19 @@ void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& band
   producer.join();
 }
 
+/// One slab's bands into the image (and the segment image), their counters added to `out`.
 void StreamingRayCaster::gather(const std::vector<std::unique_ptr<TileCaster>>& bands, Image& image,
                                 RenderCounters& out) {
-  image.width = Cam.width;
-  image.height = Cam.height;
-  image.rgba.assign(size_t(Cam.width) * Cam.height * 4, 0.f);
-  uint32_t segments = 0;
-  for (const auto& b : bands) segments += b->segmentCount();
   SegmentImage* seg = Opt.segments;
-  if (seg) {
-    seg->width = Cam.width;
-    seg->height = Cam.height;
-    seg->first.assign(size_t(Cam.width) * Cam.height + 1, segments);
-    seg->entry.assign(segments, 0.0);
-    seg->rgba.assign(size_t(segments) * 4, 0.f);
-  }
   RenderCounters c;
-  uint32_t base = 0;
   bool first = true;
   for (const auto& b : bands) {
+    const uint32_t base = uint32_t(seg ? seg->entry.size() : 0);
+    if (seg) {
+      seg->entry.resize(base + b->segmentCount());
+      seg->rgba.resize(size_t(base + b->segmentCount()) * 4);
+    }
     b->compose(image, seg, base);
-    base += b->segmentCount();
     const RenderCounters& k = b->counters();
     c.tetsTouched += k.tetsTouched;
     c.tetsForced += k.tetsForced;
@@ -346,10 +365,24 @@ void StreamingRayCaster::gather(const std::vector<std::unique_ptr<TileCaster>>& 
   c.tetsSkipped = Decoded - c.tetsTouched;
   c.tetsFreedAtOnce = FreedAtOnce;
   c.tetsTransparent = Transparent;
-  StreamBytes = std::max(StreamBytes.load(), Stream.peakWorkingSetBytes());
+  StreamBytes = std::max(StreamBytes.load(), Cur->peakWorkingSetBytes());
   c.peakBytes += StreamBytes.load() + RingBytes + Touched.size() * 8 + Limit.capacity() * 4;
-  c.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - Start).count();
-  out = c;
+  // Slabs follow one another: counts add up, peaks are the largest slab's.
+  out.tetsDecoded += c.tetsDecoded;
+  out.tetsTouched += c.tetsTouched;
+  out.tetsSkipped += c.tetsSkipped;
+  out.tetsFreedAtOnce += c.tetsFreedAtOnce;
+  out.tetsTransparent += c.tetsTransparent;
+  out.tetsForced += c.tetsForced;
+  out.peakLiveTets = std::max(out.peakLiveTets, c.peakLiveTets);
+  out.peakLiveFaces = std::max(out.peakLiveFaces, c.peakLiveFaces);
+  out.peakRaysInFlight = std::max(out.peakRaysInFlight, c.peakRaysInFlight);
+  out.peakBytes = std::max(out.peakBytes, c.peakBytes);
+  out.segments += c.segments;
+  out.pieces += c.pieces;
+  out.raysDropped += c.raysDropped;
+  out.raysSpawned += c.raysSpawned;
+  if (Pass == 0) out.firstPartialSeconds = c.firstPartialSeconds;
 }
 
 Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
@@ -365,17 +398,59 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
     Limit[p] = float(r.tMax);
     if (Opt.depthLimit.size() == npix) Limit[p] = std::min(Limit[p], Opt.depthLimit[p]);
   }
-  std::vector<Crossing> crossings = projectBoundary();
+  image.width = Cam.width;
+  image.height = Cam.height;
+  image.rgba.assign(npix * 4, 0.f);
+  if (SegmentImage* seg = Opt.segments) {
+    seg->width = Cam.width;
+    seg->height = Cam.height;
+    seg->first.assign(npix + 1, 0);
+    seg->entry.clear();
+    seg->rgba.clear();
+  }
   const int nthreads = Opt.threads >= 2 ? std::max(1, std::min({Opt.threads, 8, Cam.height})) : 1;
+  // Slabs of rows, one pass over the stream each, when the walkers of the whole image would
+  // need more than the budget (and the stream can be opened again).
+  const std::vector<uint64_t> perRow = crossingsPerRow();
+  uint64_t crossings = 0;
+  for (uint64_t n : perRow) crossings += n;
+  Passes = 1;
+  if (Reopen && Opt.maxWalkerBytes > 0)
+    Passes = int(std::min<uint64_t>(uint64_t(Cam.height),
+                                    (crossings * sizeof(SubRay) + Opt.maxWalkerBytes - 1) / Opt.maxWalkerBytes));
+  Passes = std::max(1, Passes);
+  const std::vector<int> slabs = splitRows(perRow, 0, Cam.height, Passes);
+  RenderCounters total;
+  for (Pass = 0; Pass < Passes && !Cancelled; ++Pass) {
+    if (Pass > 0) {
+      const Status s = Reopen(Owned);
+      if (!s) return s;
+      Cur = Owned.get();
+      Decoded = FreedAtOnce = Transparent = 0;
+    }
+    const Status s = runSlab(slabs[size_t(Pass)], slabs[size_t(Pass) + 1], nthreads, perRow, image, total);
+    if (!s) return s;
+  }
+  if (SegmentImage* seg = Opt.segments) seg->first[npix] = uint32_t(seg->entry.size());
+  total.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - Start).count();
+  counters = total;
+  return Status::ok();
+}
+
+/// Rows [row0, row1) in one pass over the stream: one band per thread.
+Status StreamingRayCaster::runSlab(int row0, int row1, int nthreads, const std::vector<uint64_t>& perRow, Image& image,
+                                   RenderCounters& total) {
+  std::vector<Crossing> crossings = projectBoundary(row0, row1);
   // One band per thread: two bands per thread balanced no better here (measured), and every
   // tetrahedron straddling a band edge is admitted by both bands.
-  const int nbands = nthreads;
-  const std::vector<int> rows = bandRows(crossings, nbands);
-  if (nbands > 1) Touched = std::vector<std::atomic<uint64_t>>(size_t(Stream.info().tets / 64 + 1));
+  const int nbands = std::max(1, std::min(nthreads, row1 - row0));
+  const std::vector<int> rows = splitRows(perRow, row0, row1, nbands);
+  Touched.clear();
+  if (nbands > 1) Touched = std::vector<std::atomic<uint64_t>>(size_t(Cur->info().tets / 64 + 1));
   const LinearTransferFunction linear(Tf);
   const CastContext ctx{View, Tf, linear, Opt, Scalar.cellData,
                         Opt.sampleDistance > 0 ? Opt.sampleDistance : Tf.unitDistance / 4, Limit,
-                        Stream.boundaryFaces(), Touched.empty() ? nullptr : Touched.data()};
+                        Cur->boundaryFaces(), Touched.empty() ? nullptr : Touched.data()};
   std::vector<std::unique_ptr<TileCaster>> bands;
   const uint32_t W = uint32_t(Cam.width);
   const Crossing* at = crossings.data();
@@ -388,18 +463,24 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
     bands.back()->setup(at, stop);
     at = stop;
   }
-  std::vector<Crossing>().swap(crossings); // the bands hold their subsegments now
-  if (nthreads > 1) runBands(bands, nthreads);
+  std::vector<Crossing>().swap(crossings); // the bands hold their walkers now
+  if (nbands > 1) runBands(bands, nbands);
   else runSerial(*bands[0]);
-  if (!Stream.status()) return Stream.status();
+  if (!Cur->status()) return Cur->status();
   for (auto& b : bands) b->finish();
-  gather(bands, image, counters);
+  gather(bands, image, total);
   return Status::ok();
 }
 
 Status renderStream(TetStream& stream, const ScalarSelection& scalar, const Camera& camera,
                     const TransferFunction& tf, const RenderOptions& options, Image& image, RenderCounters* counters) {
+  return renderStream(stream, nullptr, scalar, camera, tf, options, image, counters);
+}
+
+Status renderStream(TetStream& stream, const StreamReopener& reopen, const ScalarSelection& scalar, const Camera& camera,
+                    const TransferFunction& tf, const RenderOptions& options, Image& image, RenderCounters* counters) {
   StreamingRayCaster caster(stream, scalar, camera, tf, options);
+  caster.setReopen(reopen);
   RenderCounters c;
   Status s = caster.run(image, c);
   if (counters) *counters = c;

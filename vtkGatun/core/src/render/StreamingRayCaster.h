@@ -10,23 +10,38 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
 namespace gatun {
+
+/// Opens the same stream again from its start (for rendering in several passes).
+using StreamReopener = std::function<Status(std::unique_ptr<TetStream>& stream)>;
+
+/// renderStream() that may render the image in slabs of rows, one pass over the stream each,
+/// to keep the walkers within RenderOptions::maxWalkerBytes (null reopen: one pass).
+Status renderStream(TetStream& stream, const StreamReopener& reopen, const ScalarSelection& scalar,
+                    const Camera& camera, const TransferFunction& tf, const RenderOptions& options, Image& image,
+                    RenderCounters* counters);
 
 class StreamingRayCaster {
 public:
   StreamingRayCaster(TetStream& stream, const ScalarSelection& scalar, const Camera& camera,
                      const TransferFunction& tf, const RenderOptions& options);
   ~StreamingRayCaster();
+  void setReopen(const StreamReopener& reopen) { Reopen = reopen; }
   Status run(Image& image, RenderCounters& counters);
 
 private:
   // setup
-  std::vector<Crossing> projectBoundary() const;
-  void addBoundaryCrossings(uint32_t face, std::vector<Crossing>& out) const;
-  std::vector<int> bandRows(const std::vector<Crossing>& crossings, int bands) const;
+  template <typename Visit> void forEachCrossing(uint32_t face, int row0, int row1, Visit&& visit) const;
+  template <typename Work> void inParallel(int parts, Work&& work) const;
+  std::vector<uint64_t> crossingsPerRow() const;
+  std::vector<Crossing> projectBoundary(int row0, int row1) const;
+  static std::vector<int> splitRows(const std::vector<uint64_t>& perRow, int row0, int row1, int parts);
+  Status runSlab(int row0, int row1, int nthreads, const std::vector<uint64_t>& perRow, Image& image,
+                 RenderCounters& total);
   // decoding side, per tetrahedron
   void fill(DecodedTet& d);
   void classify(const double (*c)[3], uint8_t& plus, uint8_t& minus) const;
@@ -38,7 +53,10 @@ private:
   void runBands(std::vector<std::unique_ptr<TileCaster>>& bands, int threads);
   void gather(const std::vector<std::unique_ptr<TileCaster>>& bands, Image& image, RenderCounters& counters);
 
-  TetStream& Stream;
+  TetStream* Cur;                      // the stream of this pass
+  std::unique_ptr<TetStream> Owned;    // reopened for passes after the first
+  StreamReopener Reopen;
+  int Pass = 0, Passes = 1;
   ScalarSelection Scalar;
   Camera Cam;
   const TransferFunction& Tf;
