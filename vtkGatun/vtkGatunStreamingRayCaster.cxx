@@ -901,6 +901,7 @@ void vtkGatunStreamingRayCaster::RenderInternal(
     this->Integrator == SAMPLED ? gatun::Integrator::Sampled : gatun::Integrator::Exact;
   options.sampleDistance = this->SampleDistance / scale;
   options.threads = this->NumberOfThreads;
+  options.maxWalkerBytes = static_cast<uint64_t>(this->MaximumRayMemory * 1048576.0);
 
   // Opaque geometry already drawn: each pixel's depth as a distance along its ray.
   if (this->UseDepthBuffer && ren->GetNumberOfPropsRendered() > 0)
@@ -1161,6 +1162,7 @@ void vtkGatunStreamingRayCaster::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Integrator: " << (this->Integrator == SAMPLED ? "Sampled" : "Exact") << "\n";
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "MaximumRayMemory: " << this->MaximumRayMemory << " MiB\n";
   os << indent << "UseDepthBuffer: " << (this->UseDepthBuffer ? "On" : "Off") << "\n";
   os << indent << "TetsDecoded: " << this->TetsDecoded << "\n";
   os << indent << "TetsTouched: " << this->TetsTouched << "\n";

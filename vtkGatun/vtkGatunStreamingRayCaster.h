@@ -125,6 +125,17 @@ public:
 
   ///@{
   /**
+   * Most memory, in MiB, for the rays in flight (default 64; 0: no bound). The rays of the whole
+   * image are set up before the first tetrahedron, 64 bytes per ray end; when they would need
+   * more, the image is rendered in slabs of rows, one pass over the data each, so the memory
+   * stops growing with the image size (at the price of decoding once per slab).
+   */
+  vtkSetClampMacro(MaximumRayMemory, double, 0.0, 1.0e9);
+  vtkGetMacro(MaximumRayMemory, double);
+  ///@}
+
+  ///@{
+  /**
    * Rays per pixel along each axis, as in vtkUnstructuredGridVolumeRayCastMapper: the image is
    * cast at 1/ImageSampleDistance of the viewport's size along x and y and drawn stretched over
    * the viewport (linear filtering). Default 1: one ray through every pixel centre.
@@ -276,6 +287,7 @@ protected:
   int Integrator = EXACT;
   double SampleDistance = 0.0;
   int NumberOfThreads = 2;
+  double MaximumRayMemory = 64.0;
   vtkTypeBool UseDepthBuffer = 1;
   double ImageSampleDistance = 1.0;
   double MinimumImageSampleDistance = 1.0;

@@ -880,7 +880,9 @@ void PrintRow(const Subject& s, const Row& row, const Row* base, double baseline
 
 struct Settings
 {
-  std::string Combustor, Temp = ".", Chart, ChartMesh;
+  // Temp: the meshes, .gtn files and the reference samples cache (default: a directory under
+  // /tmp, never the working directory, which may be a checkout).
+  std::string Combustor, Temp = "/tmp/gatun-render-benchmark", Chart, ChartMesh;
   std::vector<std::string> Meshes;
   std::vector<int> Sizes = { 128, 256, 512, 1024 };
   std::vector<std::string> Configs = { "vtk", "mapper", "stream" };
