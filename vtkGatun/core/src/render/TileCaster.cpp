@@ -27,7 +27,6 @@ TileCaster::TileCaster(const CastContext& ctx, int row0, int row1) : X(ctx), Row
 // then has only its back subsegment, which walks back to the near plane.
 void TileCaster::setup(const Crossing* begin, const Crossing* end) {
   const uint32_t nb = uint32_t(X.boundary.size() / 3);
-  Faces.reserve(nb);
   for (uint32_t i = 0; i < nb; ++i) newFace(&X.boundary[3 * i], true);
   const uint32_t W = uint32_t(X.view.width), base = uint32_t(Row0) * W;
   const uint32_t npix = uint32_t(Row1 - Row0) * W;
@@ -643,7 +642,7 @@ void TileCaster::compose(Image& image, SegmentImage* out, uint32_t base) const {
 
 uint64_t TileCaster::bytes() const {
   return Rays.capacity() * sizeof(SubRay) + (PixelStamp.capacity() + PixelRay.capacity()) * 4 +
-         Faces.capacity() * sizeof(LiveFace) + Tets.capacity() * sizeof(LiveTet) +
+         Faces.bytes() + Tets.bytes() +
          TokenFace.capacity() * 4 + (FreeFaces.capacity() + FreeTets.capacity() + Queue.capacity()) * 4;
 }
 

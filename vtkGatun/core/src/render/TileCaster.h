@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace gatun {
@@ -77,6 +78,28 @@ struct LiveTet {
 
 struct Rgba4 {
   float c[4];
+};
+
+/// A growing array in fixed chunks: growing never copies, so its peak is its size (a vector's
+/// reallocation briefly holds the old and the new block, and the live tetrahedra and faces are,
+/// after the rays, what the engine holds most of).
+template <typename T> class ChunkedArray {
+public:
+  T& operator[](size_t i) { return Chunks[i >> kShift][i & kMask]; }
+  const T& operator[](size_t i) const { return Chunks[i >> kShift][i & kMask]; }
+  size_t size() const { return Size; }
+  void emplace_back() {
+    if ((Size >> kShift) == Chunks.size()) Chunks.emplace_back(new T[size_t(1) << kShift]);
+    Chunks[Size >> kShift][Size & kMask] = T{};
+    ++Size;
+  }
+  uint64_t bytes() const { return Chunks.size() * (sizeof(T) << kShift) + Chunks.capacity() * sizeof(void*); }
+
+private:
+  static constexpr int kShift = 12;
+  static constexpr size_t kMask = (size_t(1) << kShift) - 1;
+  std::vector<std::unique_ptr<T[]>> Chunks;
+  size_t Size = 0;
 };
 
 /// A boundary crossing of a pixel ray: where one of its subsegments starts.
@@ -157,9 +180,9 @@ private:
   std::vector<uint32_t> PixelRuns;     // per band pixel: first run (after finish())
   std::vector<double> RunEntry;        // per run: where it starts along the ray
   std::vector<Rgba4> RunColour;
-  std::vector<LiveFace> Faces;
+  ChunkedArray<LiveFace> Faces;
   std::vector<uint32_t> FreeFaces;
-  std::vector<LiveTet> Tets;
+  ChunkedArray<LiveTet> Tets;
   std::vector<uint32_t> FreeTets;
   std::vector<uint32_t> Queue;
   std::vector<uint32_t> TokenFace; // pairing token -> face waiting for its other tet
