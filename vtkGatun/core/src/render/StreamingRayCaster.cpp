@@ -122,29 +122,29 @@ std::vector<uint64_t> StreamingRayCaster::crossingsPerRow() const {
 
 /// Every boundary crossing of every pixel ray of rows [row0, row1), sorted by pixel, then
 /// along the ray.
-std::vector<Crossing> StreamingRayCaster::projectBoundary(int row0, int row1) const {
+void StreamingRayCaster::projectBoundary(int row0, int row1, PageArray<Crossing>& crossings) const {
   const uint32_t nb = uint32_t(Cur->boundaryFaces().size() / 3);
   // Back-projection splits over the threads (read-only on the stream).
   const int nt = std::max(1, std::min(Opt.threads, 8));
-  std::vector<std::vector<Crossing>> parts(static_cast<size_t>(nt));
+  std::vector<std::unique_ptr<PageArray<Crossing>>> parts;
+  for (int part = 0; part < nt; ++part) parts.emplace_back(new PageArray<Crossing>);
   inParallel(nt, [&](int part) {
     for (uint32_t i = uint32_t(part); i < nb; i += uint32_t(nt))
-      forEachCrossing(i, row0, row1, [&](const Crossing& c) { parts[size_t(part)].push_back(c); });
+      forEachCrossing(i, row0, row1, [&](const Crossing& c) { parts[size_t(part)]->push_back(c); });
   });
   // One buffer of the exact size, each part freed once copied: the crossings are the largest
   // thing of the setup, and growing them would double the peak.
   size_t total = 0;
-  for (const auto& part : parts) total += part.size();
-  std::vector<Crossing> crossings;
+  for (const auto& part : parts) total += part->size();
+  crossings.release();
   crossings.reserve(total);
   for (auto& part : parts) {
-    crossings.insert(crossings.end(), part.begin(), part.end());
-    std::vector<Crossing>().swap(part);
+    for (const Crossing& c : *part) crossings.push_back(c);
+    part->release();
   }
   std::sort(crossings.begin(), crossings.end(), [](const Crossing& a, const Crossing& b) {
     return a.pixel != b.pixel ? a.pixel < b.pixel : a.t < b.t;
   });
-  return crossings;
 }
 
 /// Cuts rows [row0, row1) into `parts` ranges with about as many crossings each (counts per row
@@ -440,7 +440,8 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
 /// Rows [row0, row1) in one pass over the stream: one band per thread.
 Status StreamingRayCaster::runSlab(int row0, int row1, int nthreads, const std::vector<uint64_t>& perRow, Image& image,
                                    RenderCounters& total) {
-  std::vector<Crossing> crossings = projectBoundary(row0, row1);
+  PageArray<Crossing> crossings;
+  projectBoundary(row0, row1, crossings);
   // One band per thread: two bands per thread balanced no better here (measured), and every
   // tetrahedron straddling a band edge is admitted by both bands.
   const int nbands = std::max(1, std::min(nthreads, row1 - row0));
@@ -463,7 +464,7 @@ Status StreamingRayCaster::runSlab(int row0, int row1, int nthreads, const std::
     bands.back()->setup(at, stop);
     at = stop;
   }
-  std::vector<Crossing>().swap(crossings); // the bands hold their walkers now
+  crossings.release(); // the bands hold their walkers now
   if (nbands > 1) runBands(bands, nbands);
   else runSerial(*bands[0]);
   if (!Cur->status()) return Cur->status();

@@ -38,7 +38,7 @@ private:
   template <typename Visit> void forEachCrossing(uint32_t face, int row0, int row1, Visit&& visit) const;
   template <typename Work> void inParallel(int parts, Work&& work) const;
   std::vector<uint64_t> crossingsPerRow() const;
-  std::vector<Crossing> projectBoundary(int row0, int row1) const;
+  void projectBoundary(int row0, int row1, PageArray<Crossing>& crossings) const;
   static std::vector<int> splitRows(const std::vector<uint64_t>& perRow, int row0, int row1, int parts);
   Status runSlab(int row0, int row1, int nthreads, const std::vector<uint64_t>& perRow, Image& image,
                  RenderCounters& total);

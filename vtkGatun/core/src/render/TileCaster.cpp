@@ -22,13 +22,13 @@ constexpr uint32_t kTransparent = 0xFFFFFFFDu;
 
 TileCaster::TileCaster(const CastContext& ctx, int row0, int row1) : X(ctx), Row0(row0), Row1(row1) {}
 
-// Crossings sorted along each ray alternate in / out (the boundary is closed); an odd count
-// means the ray starts inside (camera in the mesh or near plane cutting it): the first segment
-// then has only its back subsegment, which walks back to the near plane.
+// The band's boundary faces, and two walkers per segment of every pixel ray: the crossings of
+// a ray's whole line, sorted along it, alternate in / out (the boundary is closed), also when
+// the eye is inside the mesh or the near plane cuts it.
 void TileCaster::setup(const Crossing* begin, const Crossing* end) {
   const uint32_t nb = uint32_t(X.boundary.size() / 3);
   for (uint32_t i = 0; i < nb; ++i) newFace(&X.boundary[3 * i], true);
-  const uint32_t W = uint32_t(X.view.width), base = uint32_t(Row0) * W;
+  const uint32_t W = uint32_t(X.view.width);
   const uint32_t npix = uint32_t(Row1 - Row0) * W;
   const size_t n = size_t(end - begin);
   Rays.reserve(n);
@@ -60,13 +60,11 @@ void TileCaster::setup(const Crossing* begin, const Crossing* end) {
     }
     i = j;
   }
-  FirstSpawned = uint32_t(Rays.size());
-  PixelStamp.assign(npix, 0);
-  PixelRay.assign(npix, kNone);
+  PixelStamp.assignZero(npix); // stamps start at 1: no pixel is taken yet
+  PixelRay.assignZero(npix);   // read only where the stamp matches
   RaysInFlight = Rays.size();
   C.segments = Rays.size() / 2;
   C.peakRaysInFlight = RaysInFlight;
-  (void)base;
 }
 
 // ---- faces and tetrahedra -----------------------------------------------------------------
@@ -223,9 +221,7 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
       r.j = uint16_t(j);
       r.next = Faces[fid].rays;
       Faces[fid].rays = uint32_t(Rays.size());
-      // Grow by a quarter, not double: the walkers are the largest thing the engine holds.
-      if (Rays.size() == Rays.capacity()) Rays.reserve(Rays.size() + Rays.size() / 4 + 1024);
-      Rays.push_back(r);
+      Rays.push_back(r); // grows by a quarter: the walkers are the largest thing the engine holds
       ++Spawned;
       C.peakRaysInFlight = std::max<uint64_t>(C.peakRaysInFlight, ++RaysInFlight);
     }
@@ -433,8 +429,8 @@ Rgba TileCaster::integrate(double s0, double s1, double t0, double t1) const {
   return integrateExact(X.linear, s0, s1, t1 - t0);
 }
 
-/// A piece of subsegment `ray`, front to back from (s0, t0) to (s1, t1), clipped to [0, the
-/// pixel's limit], composited over (front subsegments) or under (back ones) its colour. The
+/// A piece of walker `ray`, front to back from (s0, t0) to (s1, t1), clipped to [0, the
+/// pixel's limit], composited over (walkers from the front) or under (from the back) its colour. The
 /// colour is kept in float between pieces: its rounding, ~1e-7 per piece, stays far below an
 /// 8-bit level (the pieces themselves are integrated in double).
 void TileCaster::deliver(uint32_t r, uint32_t pixel, int dir, double s0, double s1, double t0, double t1) {
@@ -617,7 +613,7 @@ void TileCaster::buildRuns() {
     }
   }
   PixelRuns[npix] = uint32_t(RunEntry.size());
-  std::vector<SubRay>().swap(Rays); // composited: only the runs are needed now
+  Rays.release(); // composited: only the runs are needed now
 }
 
 // ---- output -------------------------------------------------------------------------------

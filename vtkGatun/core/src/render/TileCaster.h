@@ -5,6 +5,7 @@
 #pragma once
 #include "CameraSpace.h"
 #include "Optics.h"
+#include "PageArray.h"
 #include "gatun/Render.h"
 
 #include <atomic>
@@ -52,7 +53,7 @@ struct alignas(64) SubRay {
   int8_t dir = 1;
   bool done = false;
 };
-static_assert(sizeof(SubRay) == 64, "a subsegment should fill one cache line");
+static_assert(sizeof(SubRay) == 64, "a walker should fill one cache line");
 
 /// A face seen by at least one admitted tetrahedron, alive while some side still needs it.
 struct LiveFace {
@@ -85,24 +86,30 @@ struct Rgba4 {
 /// after the rays, what the engine holds most of).
 template <typename T> class ChunkedArray {
 public:
+  ChunkedArray() = default;
+  ChunkedArray(const ChunkedArray&) = delete;
+  ChunkedArray& operator=(const ChunkedArray&) = delete;
+  ~ChunkedArray() {
+    for (T* c : Chunks) unmapPages(c, kChunkBytes);
+  }
   T& operator[](size_t i) { return Chunks[i >> kShift][i & kMask]; }
   const T& operator[](size_t i) const { return Chunks[i >> kShift][i & kMask]; }
   size_t size() const { return Size; }
   void emplace_back() {
-    if ((Size >> kShift) == Chunks.size()) Chunks.emplace_back(new T[size_t(1) << kShift]);
-    Chunks[Size >> kShift][Size & kMask] = T{};
+    if ((Size >> kShift) == Chunks.size()) Chunks.push_back(static_cast<T*>(mapPages(kChunkBytes)));
+    new (&Chunks[Size >> kShift][Size & kMask]) T{};
     ++Size;
   }
-  uint64_t bytes() const { return Chunks.size() * (sizeof(T) << kShift) + Chunks.capacity() * sizeof(void*); }
+  uint64_t bytes() const { return Chunks.size() * kChunkBytes + Chunks.capacity() * sizeof(void*); }
 
 private:
   static constexpr int kShift = 12;
-  static constexpr size_t kMask = (size_t(1) << kShift) - 1;
-  std::vector<std::unique_ptr<T[]>> Chunks;
+  static constexpr size_t kMask = (size_t(1) << kShift) - 1, kChunkBytes = sizeof(T) << kShift;
+  std::vector<T*> Chunks; // each in its own mapping (PageArray.h)
   size_t Size = 0;
 };
 
-/// A boundary crossing of a pixel ray: where one of its subsegments starts.
+/// A boundary crossing of a pixel ray: where one of its walkers starts.
 struct Crossing {
   uint32_t pixel;
   uint32_t face;
@@ -174,12 +181,11 @@ private:
 
   const CastContext& X;
   int Row0, Row1;
-  std::vector<SubRay> Rays;
-  uint32_t FirstSpawned = 0;           // Rays before it: the boundary's, by pixel, in pairs
-  std::vector<uint32_t> PixelStamp, PixelRay; // per band pixel: which walker a tetrahedron took
+  PageArray<SubRay> Rays;
+  PageArray<uint32_t> PixelStamp, PixelRay; // per band pixel: which walker a tetrahedron took
   std::vector<uint32_t> PixelRuns;     // per band pixel: first run (after finish())
-  std::vector<double> RunEntry;        // per run: where it starts along the ray
-  std::vector<Rgba4> RunColour;
+  PageArray<double> RunEntry;          // per run: where it starts along the ray
+  PageArray<Rgba4> RunColour;
   ChunkedArray<LiveFace> Faces;
   std::vector<uint32_t> FreeFaces;
   ChunkedArray<LiveTet> Tets;
