@@ -1429,9 +1429,9 @@ int main(int argc, char* argv[])
                "--repeat); partial: first progress callback after a finished ray ((i): its first "
                "frame); err: 8-bit window vs the reference rounded to 8 bits, levels of 1/255, "
                "over covered sample pixels; live/skipped/freed/transp: % of all tetrahedra (peak "
-               "alive at once; no ray through them; of those, freed right after their "
-               "classification; zero opacity over their scalar range, passed without "
-               "integrating); vs (i): (i)'s time / ours, (i)'s first frame / our first partial, "
+               "alive at once; no ray walked through them; of those, freed right after their "
+               "classification; zero opacity over their scalar range, never kept; summed over "
+               "the passes when the image is rendered in slabs, so above 100% there); vs (i): (i)'s time / ours, (i)'s first frame / our first partial, "
                "our peak / (i)'s peak.\n";
   if (!set.Chart.empty())
   {

@@ -778,9 +778,9 @@ void checkView(const Case& c, const std::string& view, const Camera& cam, const 
     EXPECT_EQ(k.tetsDecoded, c.mesh.tetCount());
     EXPECT_EQ(k.tetsTouched + k.tetsSkipped, k.tetsDecoded);
     // Known defect (see the closing note of the renderer issue): with a perspective eye exactly on
-    // an edge of the mesh, subsegments walking behind the near plane can be dropped; their
-    // partners then finish the segments alone, so the image stays exact (checked above).
-    if (!opt.eyeOnMeshEdge) EXPECT_EQ(k.raysDropped, 0u) << "every subsegment must be continued to its end";
+    // an edge of the mesh, walkers behind the near plane can be dropped; the walkers from the
+    // other ends then finish the runs alone, so the image stays exact (checked above).
+    if (!opt.eyeOnMeshEdge) EXPECT_EQ(k.raysDropped, 0u) << "every walker must be continued to its end";
     if (c.mesh.tetCount() > 500) {
       EXPECT_LT(k.peakLiveTets, k.tetsDecoded) << "tetrahedra are not freed early";
     }
