@@ -47,23 +47,6 @@ void compositeSegments(const std::vector<SegmentImage>& pieces, Image& image) {
   }
 }
 
-void accumulate(const RenderCounters& c, RenderCounters& t) {
-  t.tetsDecoded += c.tetsDecoded;
-  t.tetsTouched += c.tetsTouched;
-  t.tetsSkipped += c.tetsSkipped;
-  t.tetsFreedAtOnce += c.tetsFreedAtOnce;
-  t.tetsForced += c.tetsForced;
-  t.tetsTransparent += c.tetsTransparent;
-  t.peakLiveTets = std::max(t.peakLiveTets, c.peakLiveTets);
-  t.peakLiveFaces = std::max(t.peakLiveFaces, c.peakLiveFaces);
-  t.peakRaysInFlight = std::max(t.peakRaysInFlight, c.peakRaysInFlight);
-  t.peakBytes = std::max(t.peakBytes, c.peakBytes);
-  t.segments += c.segments;
-  t.pieces += c.pieces;
-  t.raysDropped += c.raysDropped;
-  t.raysSpawned += c.raysSpawned;
-}
-
 } // namespace
 
 Status scalarRange(const uint8_t* data, size_t size, const StreamOptions& arrays, bool cellData,
@@ -186,7 +169,7 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
     if (!st) return info.pieces.empty() ? st : pieceError(p, st);
     if (total.piecesRendered == 0) total.total.firstPartialSeconds = c.firstPartialSeconds;
     ++total.piecesRendered;
-    accumulate(c, total.total);
+    addSequential(c, total.total);
     if (order.size() == 1) image = std::move(piece);
     if (stopped) break;
   }

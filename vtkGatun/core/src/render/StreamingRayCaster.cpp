@@ -367,21 +367,7 @@ void StreamingRayCaster::gather(const std::vector<std::unique_ptr<TileCaster>>& 
   c.tetsTransparent = Transparent;
   StreamBytes = std::max(StreamBytes.load(), Cur->peakWorkingSetBytes());
   c.peakBytes += StreamBytes.load() + RingBytes + Touched.size() * 8 + Limit.capacity() * 4;
-  // Slabs follow one another: counts add up, peaks are the largest slab's.
-  out.tetsDecoded += c.tetsDecoded;
-  out.tetsTouched += c.tetsTouched;
-  out.tetsSkipped += c.tetsSkipped;
-  out.tetsFreedAtOnce += c.tetsFreedAtOnce;
-  out.tetsTransparent += c.tetsTransparent;
-  out.tetsForced += c.tetsForced;
-  out.peakLiveTets = std::max(out.peakLiveTets, c.peakLiveTets);
-  out.peakLiveFaces = std::max(out.peakLiveFaces, c.peakLiveFaces);
-  out.peakRaysInFlight = std::max(out.peakRaysInFlight, c.peakRaysInFlight);
-  out.peakBytes = std::max(out.peakBytes, c.peakBytes);
-  out.segments += c.segments;
-  out.pieces += c.pieces;
-  out.raysDropped += c.raysDropped;
-  out.raysSpawned += c.raysSpawned;
+  addSequential(c, out); // slabs follow one another
   if (Pass == 0) out.firstPartialSeconds = c.firstPartialSeconds;
 }
 
@@ -471,6 +457,23 @@ Status StreamingRayCaster::runSlab(int row0, int row1, int nthreads, const std::
   for (auto& b : bands) b->finish();
   gather(bands, image, total);
   return Status::ok();
+}
+
+void addSequential(const RenderCounters& c, RenderCounters& t) {
+  t.tetsDecoded += c.tetsDecoded;
+  t.tetsTouched += c.tetsTouched;
+  t.tetsSkipped += c.tetsSkipped;
+  t.tetsFreedAtOnce += c.tetsFreedAtOnce;
+  t.tetsForced += c.tetsForced;
+  t.tetsTransparent += c.tetsTransparent;
+  t.peakLiveTets = std::max(t.peakLiveTets, c.peakLiveTets);
+  t.peakLiveFaces = std::max(t.peakLiveFaces, c.peakLiveFaces);
+  t.peakRaysInFlight = std::max(t.peakRaysInFlight, c.peakRaysInFlight);
+  t.peakBytes = std::max(t.peakBytes, c.peakBytes);
+  t.segments += c.segments;
+  t.pieces += c.pieces;
+  t.raysDropped += c.raysDropped;
+  t.raysSpawned += c.raysSpawned;
 }
 
 Status renderStream(TetStream& stream, const ScalarSelection& scalar, const Camera& camera,

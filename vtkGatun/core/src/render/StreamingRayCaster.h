@@ -25,6 +25,10 @@ Status renderStream(TetStream& stream, const StreamReopener& reopen, const Scala
                     const Camera& camera, const TransferFunction& tf, const RenderOptions& options, Image& image,
                     RenderCounters* counters);
 
+/// Counters of renders that followed one another (slabs, pieces): counts add up, peaks are the
+/// largest (times are the caller's).
+void addSequential(const RenderCounters& part, RenderCounters& total);
+
 class StreamingRayCaster {
 public:
   StreamingRayCaster(TetStream& stream, const ScalarSelection& scalar, const Camera& camera,
