@@ -60,8 +60,19 @@
                          number_of_elements="1"
                          default_values="2">
         <IntRangeDomain name="range" min="1" max="64" />
-        <Documentation>Threads of the ray caster (one decodes while the others cast).</Documentation>
+        <Documentation>Threads that cast (the image in that many bands of rows), while one more decodes.</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="GatunMaximumRayMemory"
+                            label="Gatun Maximum Ray Memory (MiB)"
+                            command="SetGatunMaximumRayMemory"
+                            number_of_elements="1"
+                            default_values="64">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          Most memory for the rays in flight (0: no bound). An image whose rays need more is
+          rendered in slabs of rows, one pass over the data each.
+        </Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="GatunUseDepthBuffer"
                          label="Gatun Use Depth Buffer"
                          command="SetGatunUseDepthBuffer"
@@ -129,6 +140,7 @@
             <Property name="GatunIntegrator" />
             <Property name="GatunSampleDistance" />
             <Property name="GatunNumberOfThreads" panel_visibility="advanced" />
+            <Property name="GatunMaximumRayMemory" panel_visibility="advanced" />
             <Property name="GatunUseDepthBuffer" panel_visibility="advanced" />
             <Property name="GatunStreamFromFile" panel_visibility="advanced" />
             <Property name="GatunStreamingRequested" panel_visibility="never" />

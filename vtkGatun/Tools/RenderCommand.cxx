@@ -3,7 +3,7 @@
 //
 //   gatun render IN.gtn OUT.png|OUT.exr [--size W H] [--azimuth A] [--elevation E]
 //                [--array NAME] [--integrator exact|sampled] [--step S] [--alpha]
-//                [--range LO HI] [--unit-distance U] [--threads N]
+//                [--range LO HI] [--unit-distance U] [--threads N] [--max-ray-memory MIB]
 //
 // Camera: fitted to the file's bounds like vtkRenderer::ResetCamera (view angle 30 degrees,
 // focal point at the centre of the bounds, looking down -z with +y up, at the distance where
@@ -86,7 +86,7 @@ struct RenderArguments
 {
   std::string in, out, array;
   int width = 512, height = 512, threads = 2;
-  double azimuth = 0, elevation = 0, step = 0, unitDistance = 0;
+  double azimuth = 0, elevation = 0, step = 0, unitDistance = 0, maxRayMiB = 64;
   bool sampled = false, alpha = false, haveRange = false;
   double range[2] = { 0, 0 };
 };
@@ -125,6 +125,18 @@ bool ParseRenderArguments(int argc, char** argv, RenderArguments& a)
         return false;
       }
       i += 2;
+    }
+    else if (opt == "--max-ray-memory")
+    {
+      if (!need(1) || !number(1, a.maxRayMiB))
+      {
+        return false;
+      }
+      if (!(a.maxRayMiB >= 0))
+      {
+        return UsageFail("--max-ray-memory must be 0 (no bound) or a number of MiB");
+      }
+      ++i;
     }
     else if (opt == "--azimuth" || opt == "--elevation" || opt == "--step" ||
       opt == "--unit-distance")
@@ -540,6 +552,7 @@ int gatunRender(int argc, char** argv)
   options.render.integrator = a.sampled ? gatun::Integrator::Sampled : gatun::Integrator::Exact;
   options.render.sampleDistance = a.step;
   options.render.threads = a.threads;
+  options.render.maxWalkerBytes = static_cast<uint64_t>(a.maxRayMiB * 1048576.0);
   gatun::Image image;
   gatun::FileRenderCounters fileCounters;
   // Piece by piece for a multi-piece file (pieces outside the view are not decoded).
@@ -563,7 +576,8 @@ int gatunRender(int argc, char** argv)
   std::cout << a.in << " -> " << a.out << ": " << a.width << "x" << a.height << ", "
             << (cell ? "cell" : "point") << " array '" << name << "' over [" << range[0] << ", "
             << range[1] << "], " << counters.tetsDecoded << " tetrahedra decoded ("
-            << counters.tetsTouched << " touched), " << std::fixed << std::setprecision(3)
+            << counters.tetsTouched << " touched), " << counters.peakRaysInFlight
+            << " rays in flight at most, " << std::fixed << std::setprecision(3)
             << counters.totalSeconds << " s";
   if (fileCounters.pieces > 1)
   {

@@ -78,13 +78,15 @@ usage:
       identical, 1 if different, 2 on error.
   gatun render IN.gtn OUT.png|OUT.exr [--size W H] [--azimuth A] [--elevation E]
                [--array NAME] [--integrator exact|sampled] [--step S] [--alpha]
-               [--range LO HI] [--unit-distance U] [--threads N]
+               [--range LO HI] [--unit-distance U] [--threads N] [--max-ray-memory MIB]
       Volume-render IN.gtn while it decodes (no window needed). Camera fitted to the bounds
       (view angle 30, like vtkRenderer::ResetCamera), then rotated by azimuth / elevation in
       degrees; default size 512 512. A cool-to-warm colour ramp and linear opacity over the
       array's range (found by streaming the array once, or --range), unit distance
       diagonal/50. NAME: a point array (else a cell array); default the first point array.
       .png: 8 bits over black (--alpha: RGBA); .exr: float RGBA, premultiplied.
+      --max-ray-memory: most MiB for the rays in flight (default 64, 0: no bound); an image
+      that needs more is rendered in slabs of rows, decoding the file once per slab.
   gatun --help
 
 A progress bar is drawn on stderr when it is a terminal.

@@ -104,6 +104,11 @@ void vtkGatunVolumeRepresentation::SetGatunNumberOfThreads(int threads)
   this->GatunMapper->SetNumberOfThreads(threads);
 }
 
+void vtkGatunVolumeRepresentation::SetGatunMaximumRayMemory(double mebibytes)
+{
+  this->GatunMapper->SetMaximumRayMemory(mebibytes);
+}
+
 void vtkGatunVolumeRepresentation::SetGatunUseDepthBuffer(int use)
 {
   this->GatunMapper->SetUseDepthBuffer(use != 0);

@@ -57,6 +57,7 @@ public:
   void SetGatunIntegrator(int integrator);
   void SetGatunSampleDistance(double distance);
   void SetGatunNumberOfThreads(int threads);
+  void SetGatunMaximumRayMemory(double mebibytes);
   void SetGatunUseDepthBuffer(int use);
   ///@}
 

@@ -68,7 +68,8 @@ reference = gatun_sample.screenshot_rgb(view, os.path.join(scratch, "projected-t
 
 display.SetRepresentationType("Gatun Volume")
 assert display.Representation == "Gatun Volume"
-for name in ("GatunIntegrator", "GatunSampleDistance", "GatunNumberOfThreads", "GatunUseDepthBuffer"):
+for name in ("GatunIntegrator", "GatunSampleDistance", "GatunNumberOfThreads", "GatunMaximumRayMemory",
+             "GatunUseDepthBuffer"):
     assert name in display.ListProperties(), name + " is not a display property"
 assert display.GatunIntegrator == "Exact", display.GatunIntegrator
 assert display.GatunStreamFromFile == 1, "GatunStreamFromFile must be on by default"
