@@ -514,6 +514,20 @@ int CheckSampling()
   const RGBImage still = Capture(scene.Window);
   Check(mapper->GetLastImageSampleDistance() == 1.0 && Compare(full, still, 0).Max == 0,
     "the next still render is 1:1 and identical to the first");
+
+  // A ray-memory bound below what the image needs: rendered in slabs, the same image.
+  const vtkTypeUInt64 rays = mapper->GetPeakRaysInFlight(), decoded = mapper->GetTetsDecoded();
+  mapper->SetMaximumRayMemory(rays * 64.0 / 4 / 1048576.0);
+  scene.Window->Render();
+  const RGBImage slabs = Capture(scene.Window);
+  const Difference ds = Compare(full, slabs, 1);
+  std::cout << "  MaximumRayMemory " << mapper->GetMaximumRayMemory() << " MiB: peak rays "
+            << mapper->GetPeakRaysInFlight() << " (of " << rays << "), " << mapper->GetTetsDecoded()
+            << " tetrahedra decoded (of " << decoded << "), vs one pass max " << ds.Max << "/255\n";
+  Check(mapper->GetPeakRaysInFlight() < rays / 2 && mapper->GetTetsDecoded() >= 3 * decoded,
+    "a ray-memory bound renders in slabs, each a pass over the data");
+  Check(ds.Max <= 1, "slabs give the same image (within 1/255)");
+  mapper->SetMaximumRayMemory(64);
   Check(log.Messages.empty(), "no errors or warnings (" + log.All() + ")");
   return CheckFailures() ? 1 : 0;
 }
