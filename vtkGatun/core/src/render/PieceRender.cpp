@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace gatun {
 namespace {
@@ -145,8 +146,8 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
       ++total.piecesCulled;
       continue;
     }
-    TetStream stream;
-    st = stream.open(streams[p].data, streams[p].size, arrays);
+    std::unique_ptr<TetStream> stream(new TetStream);
+    st = stream->open(streams[p].data, streams[p].size, arrays);
     RenderOptions ro = options.render;
     bool stopped = false;
     if (options.render.progress) // this piece's share of the whole; a "stop" ends the file too
@@ -165,7 +166,9 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
       again.reset(new TetStream);
       return again->open(streams[p].data, streams[p].size, arrays);
     };
-    if (st) st = renderStream(stream, reopen, scalar, camera, tf, ro, piece, &c);
+    if (st) st = renderStream(*stream, reopen, scalar, camera, tf, ro, piece, &c);
+    stream.reset(); // the decoder's tables, before the next piece's
+    releaseFreedMemory();
     if (!st) return info.pieces.empty() ? st : pieceError(p, st);
     if (total.piecesRendered == 0) total.total.firstPartialSeconds = c.firstPartialSeconds;
     ++total.piecesRendered;

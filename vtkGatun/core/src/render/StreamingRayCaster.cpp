@@ -8,6 +8,10 @@
 #include <mutex>
 #include <thread>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace gatun {
 
 namespace {
@@ -165,6 +169,15 @@ std::vector<int> StreamingRayCaster::splitRows(const std::vector<uint64_t>& perR
   }
   rows.push_back(row1);
   return rows;
+}
+
+// The decoder's tables are malloc'ed on the decoding thread, in that thread's arena; the next
+// frame's threads may take other arenas, and without this the resident set grows to the sum of
+// every arena's peak over the frames.
+void releaseFreedMemory() {
+#if defined(__GLIBC__)
+  ::malloc_trim(0);
+#endif
 }
 
 // ---- decoding side ------------------------------------------------------------------------
@@ -415,6 +428,7 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
       Decoded = FreedAtOnce = Transparent = 0;
     }
     const Status s = runSlab(slabs[size_t(Pass)], slabs[size_t(Pass) + 1], nthreads, perRow, image, total);
+    releaseFreedMemory();
     if (!s) return s;
   }
   if (SegmentImage* seg = Opt.segments) seg->first[npix] = uint32_t(seg->entry.size());

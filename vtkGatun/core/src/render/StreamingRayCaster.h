@@ -25,6 +25,10 @@ Status renderStream(TetStream& stream, const StreamReopener& reopen, const Scala
                     const Camera& camera, const TransferFunction& tf, const RenderOptions& options, Image& image,
                     RenderCounters* counters);
 
+/// Gives the heap's free pages back to the system (glibc: they would stay in whichever thread's
+/// arena freed them); called after every slab and every piece.
+void releaseFreedMemory();
+
 /// Counters of renders that followed one another (slabs, pieces): counts add up, peaks are the
 /// largest (times are the caller's).
 void addSequential(const RenderCounters& part, RenderCounters& total);
@@ -46,6 +50,7 @@ private:
   static std::vector<int> splitRows(const std::vector<uint64_t>& perRow, int row0, int row1, int parts);
   Status runSlab(int row0, int row1, int nthreads, const std::vector<uint64_t>& perRow, Image& image,
                  RenderCounters& total);
+
   // decoding side, per tetrahedron
   void fill(DecodedTet& d);
   void classify(const double (*c)[3], uint8_t& plus, uint8_t& minus) const;
