@@ -1,7 +1,9 @@
 // The streaming ray caster: decodes the tetrahedra on one thread, classifies each once against
 // the view, and hands them in decode order to one TileCaster per band of image rows, each band
-// on its own core. Traversal lives in TileCaster.h; optics in Optics.h; the predicate in
-// CameraSpace.h.
+// on its own core. When the rays of the whole image would need more than
+// RenderOptions::maxWalkerBytes (and the stream can be reopened), the image is rendered in
+// slabs of rows, one pass over the stream each. Traversal lives in TileCaster.h; optics in
+// Optics.h; the predicate in CameraSpace.h; the large buffers in PageArray.h.
 #pragma once
 #include "CameraSpace.h"
 #include "TileCaster.h"
