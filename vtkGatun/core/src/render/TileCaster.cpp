@@ -482,10 +482,7 @@ void TileCaster::process(uint32_t tid) {
   taken.clear();
   for (int k = 0; k < 4; ++k) {
     LiveFace& f = Faces[t.face[k]];
-    for (uint32_t r = f.rays; r != kNone; r = Rays[r].next) {
-      taken.push_back(r);
-      Rays[r].stamp = Stamp;
-    }
+    for (uint32_t r = f.rays; r != kNone; r = Rays[r].next) taken.push_back(r);
     f.rays = kNone;
   }
   if (!taken.empty()) {

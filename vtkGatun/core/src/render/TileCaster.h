@@ -43,7 +43,6 @@ struct DecodedTet {
 /// order, i.e. all over the array, and every step then costs one cache miss.
 struct alignas(64) SubRay {
   uint32_t next = kNone;  // next ray attached to the same face
-  uint32_t stamp = 0;     // processing round that took it
   uint32_t face = kNone;  // face it is attached to
   uint32_t mate = kNone;  // the walker it met, the other end of its run
   double t = 0, s = 0;    // position along the ray and scalar there
@@ -194,7 +193,7 @@ private:
   std::vector<uint32_t> TokenFace; // pairing token -> face waiting for its other tet
   std::vector<std::pair<uint32_t, uint32_t>> Walk; // (ray, resident tet) when draining
   std::vector<uint32_t> Taken;
-  uint32_t Stamp = 0;
+  uint32_t Stamp = 0;     // processing round, for PixelStamp
   uint8_t SpawnFaces = 0; // admit(): faces whose other side was transparent
   uint64_t LiveTetCount = 0, LiveFaceCount = 0, RaysInFlight = 0, Dropped = 0, Consumed = 0, Spawned = 0;
   bool FirstDone = false;
