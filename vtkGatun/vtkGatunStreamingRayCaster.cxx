@@ -177,20 +177,6 @@ void GrayFromVTK(vtkPiecewiseFunction* f, std::vector<double>& xs,
   }
 }
 
-unsigned char ToByte(float v)
-{
-  // Round to nearest (VTK's mappers truncate); NaN and negatives give 0.
-  if (!(v > 0.0f))
-  {
-    return 0;
-  }
-  if (v >= 1.0f)
-  {
-    return 255;
-  }
-  return static_cast<unsigned char>(std::lround(v * 255.0f));
-}
-
 std::string CellTypeName(int type)
 {
   const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
@@ -1045,7 +1031,7 @@ void vtkGatunStreamingRayCaster::DrawImage(vtkOpenGLRenderWindow* window, const 
   in.Pixels.resize(n);
   for (size_t k = 0; k < n; ++k)
   {
-    in.Pixels[k] = ToByte(rgba[k]);
+    in.Pixels[k] = gatun::toByte(rgba[k]);
   }
   if (!in.Texture)
   {

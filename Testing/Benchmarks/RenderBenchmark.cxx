@@ -747,11 +747,6 @@ struct Error
   bool NaN = false;
 };
 
-unsigned char Byte(double v)
-{
-  return v > 0 ? (v >= 1 ? 255 : (unsigned char)std::lround(v * 255.0)) : 0;
-}
-
 /// 8-bit pixels against the reference rounded to 8 bits (what a perfect renderer would show).
 Error Compare8(const std::vector<unsigned char>& rgb, const std::vector<double>& ref)
 {
@@ -766,7 +761,7 @@ Error Compare8(const std::vector<unsigned char>& rgb, const std::vector<double>&
     ++e.Covered;
     for (int c = 0; c < 3; ++c)
     {
-      const double d = std::abs(double(rgb[3 * k + c]) - double(Byte(ref[4 * k + c])));
+      const double d = std::abs(double(rgb[3 * k + c]) - double(gatun::toByte(ref[4 * k + c])));
       e.Max = std::max(e.Max, d);
       sum += d * d;
     }

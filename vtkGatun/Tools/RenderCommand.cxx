@@ -411,19 +411,6 @@ gatun::TransferFunction DefaultTransferFunction(const double range[2], double un
 }
 
 // ---- output ------------------------------------------------------------------------------
-unsigned char Byte(double v)
-{
-  if (!(v > 0))
-  {
-    return 0;
-  }
-  if (v >= 1)
-  {
-    return 255;
-  }
-  return static_cast<unsigned char>(std::lround(v * 255.0));
-}
-
 std::string WriteImage(const std::string& path, const gatun::Image& image, bool alpha)
 {
 #ifdef GATUN_HAVE_OPENIMAGEIO
@@ -464,15 +451,15 @@ std::string WriteImage(const std::string& path, const gatun::Image& image, bool 
         const double a = p[3];
         for (int c = 0; c < 3; ++c)
         {
-          q[c] = a > 0 ? Byte(p[c] / a) : 0;
+          q[c] = a > 0 ? gatun::toByte(p[c] / a) : 0;
         }
-        q[3] = Byte(a);
+        q[3] = gatun::toByte(a);
       }
       else
       {
         for (int c = 0; c < 3; ++c)
         {
-          q[c] = Byte(p[c]); // premultiplied over black
+          q[c] = gatun::toByte(p[c]); // premultiplied over black
         }
       }
     }

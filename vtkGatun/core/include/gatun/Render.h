@@ -119,6 +119,14 @@ struct RenderCounters {
   double firstPartialSeconds = 0, totalSeconds = 0;
 };
 
+/// A colour channel in [0, 1] as 8 bits, rounded to nearest (VTK's mappers truncate); NaN and
+/// negatives give 0. What the mapper draws, `gatun render` writes and the benchmarks compare.
+inline uint8_t toByte(double v) {
+  if (!(v > 0)) return 0;
+  if (v >= 1) return 255;
+  return static_cast<uint8_t>(v * 255.0 + 0.5);
+}
+
 /// Premultiplied RGBA, row-major from the bottom row, composited front to back over nothing.
 struct Image {
   int width = 0, height = 0;
