@@ -96,16 +96,14 @@ bool ViewFrame::screenBox(const double (*c)[3], int n, double box[4]) const {
   return !(ahead && behind);
 }
 
-bool ViewFrame::pixelsOf(const double box[4], bool bounded, int rowLo, int rowHi, int& i0, int& i1, int& j0,
-                         int& j1) const {
-  // Clamp in double first: boxes of triangles near the eye's plane are huge (or infinite).
-  auto clampIndex = [](double v, int hi) { return int(std::max(-1.0, std::min(double(hi) + 1.0, v))); };
-  const double lo[2] = {bounded ? box[0] : -1e300, bounded ? box[2] : -1e300};
-  const double hi[2] = {bounded ? box[1] : 1e300, bounded ? box[3] : 1e300};
-  i0 = std::max(0, clampIndex(std::ceil(lo[0] - 0.5), width) - 1);
-  i1 = std::min(width - 1, clampIndex(std::floor(hi[0] - 0.5), width) + 1);
-  j0 = std::max(rowLo, clampIndex(std::ceil(lo[1] - 0.5), height) - 1);
-  j1 = std::min(rowHi - 1, clampIndex(std::floor(hi[1] - 0.5), height) + 1);
+bool ViewFrame::pixelsOf(const double box[4], bool bounded, double margin, int rowLo, int rowHi, int& i0, int& i1,
+                         int& j0, int& j1) const {
+  const double lo[2] = {bounded ? box[0] - margin : -1e300, bounded ? box[2] - margin : -1e300};
+  const double hi[2] = {bounded ? box[1] + margin : 1e300, bounded ? box[3] + margin : 1e300};
+  i0 = std::max(0, clampedIndex(std::ceil(lo[0] - 0.5), width));
+  i1 = std::min(width - 1, clampedIndex(std::floor(hi[0] - 0.5), width));
+  j0 = std::max(rowLo, clampedIndex(std::ceil(lo[1] - 0.5), height));
+  j1 = std::min(rowHi - 1, clampedIndex(std::floor(hi[1] - 0.5), height));
   return i0 <= i1 && j0 <= j1;
 }
 

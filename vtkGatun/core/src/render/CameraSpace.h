@@ -17,6 +17,7 @@
 #include "VectorMath.h"
 #include "gatun/Render.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -58,9 +59,10 @@ public:
   /// Pixel-space box (xmin, xmax, ymin, ymax) of the projection of n camera-space points; false
   /// when it is unbounded (the points meet or straddle the eye's plane).
   bool screenBox(const double (*c)[3], int n, double box[4]) const;
-  /// The pixels whose centres a triangle with this box may hold (a pixel of margin; all of the
-  /// image when unbounded), clipped to the image and to rows [rowLo, rowHi).
-  bool pixelsOf(const double box[4], bool bounded, int rowLo, int rowHi, int& i0, int& i1, int& j0, int& j1) const;
+  /// The pixels whose centres lie in this box widened by `margin` pixels (all of the image when
+  /// unbounded), clipped to the image and to rows [rowLo, rowHi); false when there are none.
+  bool pixelsOf(const double box[4], bool bounded, double margin, int rowLo, int rowHi, int& i0, int& i1, int& j0,
+                int& j1) const;
   /// Where pixel (i, j)'s ray crosses triangle (ids, c) with scalars sv: ray parameter t and the
   /// interpolated scalar s; false when it does not.
   bool crossing(int i, int j, const uint32_t ids[3], const double* const c[3], const double sv[3], double& t,
@@ -77,6 +79,14 @@ private:
   double Near = 0, SX = 1, SY = 1; // half extents of the view at depth 1 (perspective) or 0
   std::vector<double> Xs, Ys;
 };
+
+/// Crossings of a triangle (boundary faces, faces walkers are spawned on) are looked for up to
+/// a pixel beyond its screen box; the exact crossing test decides.
+constexpr double kSearchMargin = 1.0;
+
+/// A pixel coordinate (already rounded) as an index clamped to [-1, n + 1], in double first:
+/// boxes of triangles near the eye's plane are huge, or infinite.
+inline int clampedIndex(double v, int n) { return int(std::max(-1.0, std::min(double(n) + 1.0, v))); }
 
 /// Antisymmetric and never zero: an exact zero (the ray meets the edge's line) is resolved by
 /// vertex ids, as if the ray were displaced by an infinitesimal amount the same for all edges.

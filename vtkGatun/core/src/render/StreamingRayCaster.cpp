@@ -41,8 +41,6 @@ const ReadinessTable kReadiness;
 // centres' jitter, see ViewFrame).
 constexpr double kBoxMargin = 1e-6;
 
-int clampIndex(double v, int hi) { return int(std::max(-1.0, std::min(double(hi) + 1.0, v))); }
-
 /// One decoded batch is read by every band; the decoder refills a slot once all have passed it.
 struct BatchRing {
   static constexpr size_t kSlots = 6, kBatch = 1024;
@@ -91,7 +89,7 @@ void StreamingRayCaster::forEachCrossing(uint32_t face, int row0, int row1, Visi
   double box[4];
   const bool bounded = View.screenBox(c, 3, box);
   int i0, i1, j0, j1;
-  if (!View.pixelsOf(box, bounded, row0, row1, i0, i1, j0, j1)) return;
+  if (!View.pixelsOf(box, bounded, kSearchMargin, row0, row1, i0, i1, j0, j1)) return;
   const double* cc[3] = {c[0], c[1], c[2]};
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
@@ -204,11 +202,8 @@ void StreamingRayCaster::classify(const double (*c)[3], uint8_t& plus, uint8_t& 
 bool StreamingRayCaster::reachesNoPixel(const uint32_t v[4], const double (*c)[3], bool bounded,
                                         const double box[4]) const {
   if (!bounded) return false; // meets the eye's plane
-  const int i0 = std::max(0, clampIndex(std::ceil(box[0] - 0.5 - kBoxMargin), Cam.width));
-  const int i1 = std::min(Cam.width - 1, clampIndex(std::floor(box[1] - 0.5 + kBoxMargin), Cam.width));
-  const int j0 = std::max(0, clampIndex(std::ceil(box[2] - 0.5 - kBoxMargin), Cam.height));
-  const int j1 = std::min(Cam.height - 1, clampIndex(std::floor(box[3] - 0.5 + kBoxMargin), Cam.height));
-  if (i0 > i1 || j0 > j1) return true;
+  int i0, i1, j0, j1;
+  if (!View.pixelsOf(box, true, kBoxMargin, 0, Cam.height, i0, i1, j0, j1)) return true;
   if ((i1 - i0 + 1) * (j1 - j0 + 1) > 8) return false;
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i)
@@ -235,8 +230,8 @@ void StreamingRayCaster::fill(DecodedTet& d) {
   const bool bounded = View.screenBox(d.c, 4, box);
   d.unreachable = raw || reachesNoPixel(d.st.v, d.c, bounded, box);
   // The rows whose centres the box may hold, a row of margin either side.
-  d.rowLo = bounded ? clampIndex(std::floor(box[2] - 0.5) - 1, Cam.height) : INT_MIN;
-  d.rowHi = bounded ? clampIndex(std::ceil(box[3] - 0.5) + 1, Cam.height) : INT_MAX;
+  d.rowLo = bounded ? clampedIndex(std::floor(box[2] - 0.5) - 1, Cam.height) : INT_MIN;
+  d.rowHi = bounded ? clampedIndex(std::ceil(box[3] - 0.5) + 1, Cam.height) : INT_MAX;
   d.transparent = Tf.transparentOver(std::min(std::min(d.s[0], d.s[1]), std::min(d.s[2], d.s[3])),
                                      std::max(std::max(d.s[0], d.s[1]), std::max(d.s[2], d.s[3])));
   int n = 0;

@@ -207,7 +207,7 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
   double box[4];
   const bool bounded = X.view.screenBox(corners, 3, box);
   int i0, i1, j0, j1;
-  if (!X.view.pixelsOf(box, bounded, Row0, Row1, i0, i1, j0, j1)) return;
+  if (!X.view.pixelsOf(box, bounded, kSearchMargin, Row0, Row1, i0, i1, j0, j1)) return;
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
       SubRay r;
