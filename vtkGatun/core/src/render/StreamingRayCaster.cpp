@@ -48,7 +48,7 @@ struct BatchRing {
   std::condition_variable cv;
   std::vector<std::vector<DecodedTet>> slot = std::vector<std::vector<DecodedTet>>(kSlots);
   uint64_t produced = 0;
-  std::vector<uint64_t> consumed; // per band
+  std::vector<uint64_t> consumed; // per band (one thread each)
   bool done = false, stop = false;
   uint64_t slowest() const { return *std::min_element(consumed.begin(), consumed.end()); }
 };
@@ -271,9 +271,9 @@ void StreamingRayCaster::runSerial(TileCaster& band) {
 // Two cores without giving up streaming: one thread decodes and classifies, every band casts
 // the same decoded batches on its own thread (the first band on the calling thread, which also
 // reports progress), with a few batches in between.
-void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& bands, int threads) {
+void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& bands) {
   BatchRing ring;
-  ring.consumed.assign(size_t(threads), 0);
+  ring.consumed.assign(bands.size(), 0);
   RingBytes = BatchRing::kSlots * BatchRing::kBatch * sizeof(DecodedTet) * 2;
   std::thread producer([&] {
     std::vector<DecodedTet> batch;
@@ -304,32 +304,30 @@ void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& band
     ring.done = true;
     ring.cv.notify_all();
   });
-  // Thread t casts bands t, t + threads, ... (one each today).
-  const size_t nt = ring.consumed.size();
-  auto cast = [&](size_t t) {
+  auto cast = [&](size_t b) {
     uint64_t consumed = 0;
     while (true) {
       const std::vector<DecodedTet>* batch;
       {
         std::unique_lock<std::mutex> lock(ring.m);
-        ring.cv.wait(lock, [&] { return ring.consumed[t] < ring.produced || ring.done || ring.stop; });
-        if (ring.stop || ring.consumed[t] == ring.produced) break;
-        batch = &ring.slot[ring.consumed[t] % BatchRing::kSlots];
+        ring.cv.wait(lock, [&] { return ring.consumed[b] < ring.produced || ring.done || ring.stop; });
+        if (ring.stop || ring.consumed[b] == ring.produced) break;
+        batch = &ring.slot[ring.consumed[b] % BatchRing::kSlots];
       }
       bool go = true;
       for (const DecodedTet& d : *batch) {
-        for (size_t b = t; b < bands.size(); b += nt) bands[b]->consume(d);
-        if (t == 0 && !(go = reportProgress(++consumed))) break;
+        bands[b]->consume(d);
+        if (b == 0 && !(go = reportProgress(++consumed))) break;
       }
       std::lock_guard<std::mutex> lock(ring.m);
-      ++ring.consumed[t];
+      ++ring.consumed[b];
       if (!go) ring.stop = true;
       ring.cv.notify_all();
       if (!go) break;
     }
   };
   std::vector<std::thread> casters;
-  for (size_t t = 1; t < nt; ++t) casters.emplace_back(cast, t);
+  for (size_t b = 1; b < bands.size(); ++b) casters.emplace_back(cast, b);
   cast(0);
   for (auto& th : casters) th.join();
   producer.join();
@@ -417,13 +415,16 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
   RenderCounters total;
   for (Pass = 0; Pass < Passes && !Cancelled; ++Pass) {
     if (Pass > 0) {
+      // The previous pass's stream first: its tables go back to the system before the next
+      // one's are built (the last pass's stream is the caller's to free).
+      Owned.reset();
+      releaseFreedMemory();
       const Status s = Reopen(Owned);
       if (!s) return s;
       Cur = Owned.get();
       Decoded = FreedAtOnce = Transparent = 0;
     }
     const Status s = runSlab(slabs[size_t(Pass)], slabs[size_t(Pass) + 1], nthreads, perRow, image, total);
-    releaseFreedMemory();
     if (!s) return s;
   }
   if (SegmentImage* seg = Opt.segments) seg->first[npix] = uint32_t(seg->entry.size());
@@ -460,7 +461,7 @@ Status StreamingRayCaster::runSlab(int row0, int row1, int nthreads, const std::
     at = stop;
   }
   crossings.release(); // the bands hold their walkers now
-  if (nbands > 1) runBands(bands, nbands);
+  if (nbands > 1) runBands(bands);
   else runSerial(*bands[0]);
   if (!Cur->status()) return Cur->status();
   for (auto& b : bands) b->finish();

@@ -28,7 +28,7 @@ Status renderStream(TetStream& stream, const StreamReopener& reopen, const Scala
                     RenderCounters* counters);
 
 /// Gives the heap's free pages back to the system (glibc: they would stay in whichever thread's
-/// arena freed them); called after every slab and every piece.
+/// arena freed them); called between slabs and after every piece, once its stream is freed.
 void releaseFreedMemory();
 
 /// Counters of renders that followed one another (slabs, pieces): counts add up, peaks are the
@@ -61,7 +61,7 @@ private:
   // casting
   bool reportProgress(uint64_t consumed); // false: cancelled
   void runSerial(TileCaster& band);
-  void runBands(std::vector<std::unique_ptr<TileCaster>>& bands, int threads);
+  void runBands(std::vector<std::unique_ptr<TileCaster>>& bands);
   void gather(const std::vector<std::unique_ptr<TileCaster>>& bands, Image& image, RenderCounters& counters);
 
   TetStream* Cur;                      // the stream of this pass

@@ -18,6 +18,17 @@ constexpr uint32_t kClosed = 0xFFFFFFFEu;
 // ... whose first side was transparent: the other side's walkers start on it.
 constexpr uint32_t kTransparent = 0xFFFFFFFDu;
 
+/// A free slot of `array` (freed ones first, else a new one at the end).
+template <typename Array> uint32_t takeSlot(std::vector<uint32_t>& freed, Array& array) {
+  if (freed.empty()) {
+    array.emplace_back();
+    return uint32_t(array.size() - 1);
+  }
+  const uint32_t id = freed.back();
+  freed.pop_back();
+  return id;
+}
+
 } // namespace
 
 TileCaster::TileCaster(const CastContext& ctx, int row0, int row1) : X(ctx), Row0(row0), Row1(row1) {}
@@ -70,14 +81,7 @@ void TileCaster::setup(const Crossing* begin, const Crossing* end) {
 // ---- faces and tetrahedra -----------------------------------------------------------------
 
 uint32_t TileCaster::newFace(const uint32_t v[3], bool boundary) {
-  uint32_t id;
-  if (!FreeFaces.empty()) {
-    id = FreeFaces.back();
-    FreeFaces.pop_back();
-  } else {
-    id = uint32_t(Faces.size());
-    Faces.emplace_back();
-  }
+  const uint32_t id = takeSlot(FreeFaces, Faces);
   LiveFace& f = Faces[id];
   f = LiveFace{};
   f.v[0] = v[0]; f.v[1] = v[1]; f.v[2] = v[2];
@@ -229,14 +233,7 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
 
 uint32_t TileCaster::admit(const DecodedTet& dt) {
   const StreamTet& st = dt.st;
-  uint32_t id;
-  if (!FreeTets.empty()) {
-    id = FreeTets.back();
-    FreeTets.pop_back();
-  } else {
-    id = uint32_t(Tets.size());
-    Tets.emplace_back();
-  }
+  const uint32_t id = takeSlot(FreeTets, Tets);
   C.peakLiveTets = std::max<uint64_t>(C.peakLiveTets, ++LiveTetCount);
   LiveTet& t = Tets[id];
   t = LiveTet{};
@@ -321,11 +318,9 @@ void TileCaster::finishRay(uint32_t r) {
   }
 }
 
-void TileCaster::endRay(uint32_t r) { finishRay(r); }
-
+/// The walkers on this face end here: their runs stop at a transparent tetrahedron (not dropped).
 void TileCaster::endAttached(uint32_t fid) {
-  for (uint32_t r = Faces[fid].rays; r != kNone; r = Rays[r].next)
-    if (!Rays[r].done) endRay(r);
+  for (uint32_t r = Faces[fid].rays; r != kNone; r = Rays[r].next) finishRay(r);
   Faces[fid].rays = kNone;
 }
 
@@ -379,7 +374,7 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const EdgeLine e[6], uint8_t 
   SubRay& ray = Rays[r];
   const LiveTet& t = Tets[tid];
   const int dir = ray.dir;
-  const uint32_t pixel = uint32_t(ray.j) * uint32_t(X.view.width) + ray.i;
+  const uint32_t pixel = pixelOf(ray);
   int k;
   double w[3];
   if (!exitFace(t, e, flip, X.view.X(ray.i), X.view.Y(ray.j), ray.face, dir, k, w)) {
@@ -416,7 +411,7 @@ void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid) {
   SubRay& f = Rays[fr];
   SubRay& b = Rays[br];
   const double sf = X.cellData ? Tets[tid].s[0] : f.s, sb = X.cellData ? Tets[tid].s[0] : b.s;
-  if (b.t > f.t) deliver(fr, uint32_t(f.j) * uint32_t(X.view.width) + f.i, 1, sf, sb, f.t, b.t);
+  if (b.t > f.t) deliver(fr, pixelOf(f), 1, sf, sb, f.t, b.t);
   ++C.pieces;
   f.mate = br;
   b.mate = fr;
@@ -453,7 +448,7 @@ void TileCaster::deliver(uint32_t r, uint32_t pixel, int dir, double s0, double 
 void TileCaster::attach(uint32_t r, uint32_t fid) {
   LiveFace& f = Faces[fid];
   if (f.transparentSide) { // the run ends: what lies beyond is transparent
-    endRay(r);
+    finishRay(r);
     return;
   }
   if (f.sidesDone > 0) {
@@ -494,10 +489,10 @@ void TileCaster::process(uint32_t tid) {
   if (!taken.empty()) edges(t, e, flip);
   // Two walkers of one pixel in one tetrahedron are the two ends of one run (a line crosses a
   // tetrahedron once), coming from opposite sides: they meet here.
-  const uint32_t W = uint32_t(X.view.width), base = uint32_t(Row0) * W;
+  const uint32_t base = uint32_t(Row0) * uint32_t(X.view.width);
   for (uint32_t r : taken) {
     if (Rays[r].done) continue;
-    const uint32_t pix = uint32_t(Rays[r].j) * W + Rays[r].i - base;
+    const uint32_t pix = pixelOf(Rays[r]) - base;
     if (PixelStamp[pix] == Stamp) {
       const uint32_t o = PixelRay[pix];
       if (!Rays[o].done && Rays[o].dir != Rays[r].dir) {
@@ -583,11 +578,11 @@ void TileCaster::buildRuns() {
   const uint32_t npix = uint32_t(Row1 - Row0) * W;
   // Walkers by pixel (counting sort; the boundary's are in order already, spawned ones not).
   std::vector<uint32_t> first(npix + 1, 0), order(Rays.size());
-  for (const SubRay& r : Rays) ++first[uint32_t(r.j) * W + r.i - base + 1];
+  for (const SubRay& r : Rays) ++first[pixelOf(r) - base + 1];
   for (uint32_t p = 0; p < npix; ++p) first[p + 1] += first[p];
   {
     std::vector<uint32_t> at(first.begin(), first.end() - 1);
-    for (uint32_t r = 0; r < Rays.size(); ++r) order[at[uint32_t(Rays[r].j) * W + Rays[r].i - base]++] = r;
+    for (uint32_t r = 0; r < Rays.size(); ++r) order[at[pixelOf(Rays[r]) - base]++] = r;
   }
   PixelRuns.assign(npix + 1, 0);
   std::vector<std::pair<double, Rgba>> runs;

@@ -11,7 +11,6 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 namespace gatun {
@@ -165,7 +164,7 @@ private:
   void advance(uint32_t ray, uint32_t tet, const EdgeLine e[6], uint8_t flip);
   void meet(uint32_t front, uint32_t back, uint32_t tet);
   void finishRay(uint32_t ray);
-  void endRay(uint32_t ray); // its run ends here (next to a transparent tetrahedron)
+  uint32_t pixelOf(const SubRay& r) const { return uint32_t(r.j) * uint32_t(X.view.width) + r.i; } // in the image
   void endAttached(uint32_t face);
   void spawn(uint32_t face, uint32_t into, int k); // walkers on face k of tetrahedron `into`, entering it
   void buildRuns();
