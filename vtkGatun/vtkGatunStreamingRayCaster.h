@@ -116,8 +116,9 @@ public:
 
   ///@{
   /**
-   * Threads that cast (default 2): the image is cast in that many bands of rows, each on its
-   * own thread, while one more thread decodes the tetrahedra they all walk through.
+   * Threads (default 2): the image is cast in that many bands of rows, each on its own
+   * thread, all walking the same decoded tetrahedra; whichever band runs out of them decodes
+   * the next batch. 1: decoding and casting on the rendering thread.
    */
   vtkSetClampMacro(NumberOfThreads, int, 1, 64);
   vtkGetMacro(NumberOfThreads, int);

@@ -60,7 +60,7 @@
                          number_of_elements="1"
                          default_values="2">
         <IntRangeDomain name="range" min="1" max="64" />
-        <Documentation>Threads that cast (the image in that many bands of rows), while one more decodes.</Documentation>
+        <Documentation>Threads that cast the image in that many bands of rows; a band that runs out of tetrahedra decodes the next batch.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="GatunMaximumRayMemory"
                             label="Gatun Maximum Ray Memory (MiB)"

@@ -81,10 +81,10 @@ struct SegmentImage {
 struct RenderOptions {
   Integrator integrator = Integrator::Exact;
   double sampleDistance = 0; // Sampled: world units (0 = unitDistance / 4)
-  /// 1: everything on the calling thread. N >= 2: one thread decodes (and classifies each
-  /// tetrahedron against the view), and the image is cast in N bands of rows with about as many
-  /// ray segments each, every band on its own thread (the first on the calling thread, which
-  /// also calls `progress`), all from the same decoded tetrahedra. At most 8 bands.
+  /// 1: everything on the calling thread. N >= 2: the image is cast in N bands of rows with
+  /// about as many ray segments each, every band on its own thread (the first on the calling
+  /// thread, which also calls `progress`), all from the same decoded tetrahedra; a band that
+  /// runs out of them decodes (and classifies against the view) the next batch. At most 8.
   int threads = 2;
   /// Per-pixel limit (world distance along the ray from its origin) from opaque geometry
   /// already drawn; empty = none. Row-major, width x height.

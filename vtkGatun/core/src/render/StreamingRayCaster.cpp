@@ -41,7 +41,9 @@ const ReadinessTable kReadiness;
 // centres' jitter, see ViewFrame).
 constexpr double kBoxMargin = 1e-6;
 
-/// One decoded batch is read by every band; the decoder refills a slot once all have passed it.
+/// The decoded batches every band reads. Whichever band runs out of batches decodes the next
+/// one itself (one at a time: the stream is sequential), unless it is a whole ring ahead of the
+/// slowest band: a slot is refilled only once every band has passed it.
 struct BatchRing {
   static constexpr size_t kSlots = 6, kBatch = 1024;
   std::mutex m;
@@ -49,8 +51,9 @@ struct BatchRing {
   std::vector<std::vector<DecodedTet>> slot = std::vector<std::vector<DecodedTet>>(kSlots);
   uint64_t produced = 0;
   std::vector<uint64_t> consumed; // per band (one thread each)
-  bool done = false, stop = false;
+  bool decoding = false, done = false, stop = false;
   uint64_t slowest() const { return *std::min_element(consumed.begin(), consumed.end()); }
+  bool roomToDecode() const { return !decoding && !done && produced - slowest() < kSlots; }
 };
 
 } // namespace
@@ -169,7 +172,7 @@ std::vector<int> StreamingRayCaster::splitRows(const std::vector<uint64_t>& perR
   return rows;
 }
 
-// The decoder's tables are malloc'ed on the decoding thread, in that thread's arena; the next
+// The decoder's tables are malloc'ed by whichever threads decode, in those threads' arenas; the next
 // frame's threads may take other arenas, and without this the resident set grows to the sum of
 // every arena's peak over the frames.
 void releaseFreedMemory() {
@@ -268,69 +271,67 @@ void StreamingRayCaster::runSerial(TileCaster& band) {
   }
 }
 
-// Two cores without giving up streaming: one thread decodes and classifies, every band casts
-// the same decoded batches on its own thread (the first band on the calling thread, which also
-// reports progress), with a few batches in between.
+// Two cores without giving up streaming: every band casts the same decoded batches on its own
+// thread (the first on the calling thread, which also reports progress), and a band that has
+// no batch left decodes the next one. There is no decoding thread: with one, three threads
+// shared two cores and the bands waited on a descheduled decoder (at 512^2 on 1.08M
+// tetrahedra, 0.4 of the two cores stayed idle). Here whichever band has the lighter share of
+// the current batches does the decoding, which also balances the two.
 void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& bands) {
   BatchRing ring;
   ring.consumed.assign(bands.size(), 0);
-  RingBytes = BatchRing::kSlots * BatchRing::kBatch * sizeof(DecodedTet) * 2;
-  std::thread producer([&] {
-    std::vector<DecodedTet> batch;
-    batch.reserve(BatchRing::kBatch);
+  // The ring's slots, and the batch each band may be decoding.
+  RingBytes = (BatchRing::kSlots + bands.size()) * BatchRing::kBatch * sizeof(DecodedTet);
+  // Decodes the next batch into `batch` (the ring's lock not held). False at the end.
+  auto decode = [&](std::vector<DecodedTet>& batch) {
+    batch.clear();
     DecodedTet d;
-    bool more = true;
-    while (more) {
-      more = Cur->next(d.st);
-      if (more) {
-        fill(d);
-        batch.push_back(d);
-      }
-      if (batch.size() == BatchRing::kBatch || (!more && !batch.empty())) {
-        const uint64_t ws = Cur->workingSetBytes();
-        if (ws > StreamBytes) StreamBytes = ws;
-        std::unique_lock<std::mutex> lock(ring.m);
-        ring.cv.wait(lock, [&] { return ring.produced - ring.slowest() < BatchRing::kSlots || ring.stop; });
-        if (ring.stop) break;
-        ring.slot[ring.produced % BatchRing::kSlots].swap(batch);
-        ++ring.produced;
-        ring.cv.notify_all();
-        lock.unlock();
-        batch.clear();
-        batch.reserve(BatchRing::kBatch);
-      }
+    while (batch.size() < BatchRing::kBatch && Cur->next(d.st)) {
+      fill(d);
+      batch.push_back(d);
     }
-    std::lock_guard<std::mutex> lock(ring.m);
-    ring.done = true;
-    ring.cv.notify_all();
-  });
+    const uint64_t ws = Cur->workingSetBytes();
+    if (ws > StreamBytes) StreamBytes = ws;
+    return !batch.empty();
+  };
   auto cast = [&](size_t b) {
+    std::vector<DecodedTet> fresh;
+    fresh.reserve(BatchRing::kBatch);
     uint64_t consumed = 0;
-    while (true) {
-      const std::vector<DecodedTet>* batch;
-      {
-        std::unique_lock<std::mutex> lock(ring.m);
-        ring.cv.wait(lock, [&] { return ring.consumed[b] < ring.produced || ring.done || ring.stop; });
-        if (ring.stop || ring.consumed[b] == ring.produced) break;
-        batch = &ring.slot[ring.consumed[b] % BatchRing::kSlots];
+    std::unique_lock<std::mutex> lock(ring.m);
+    while (!ring.stop) {
+      if (ring.consumed[b] < ring.produced) {
+        const std::vector<DecodedTet>& batch = ring.slot[ring.consumed[b] % BatchRing::kSlots];
+        lock.unlock();
+        bool go = true;
+        for (const DecodedTet& d : batch) {
+          bands[b]->consume(d);
+          if (b == 0 && !(go = reportProgress(++consumed))) break;
+        }
+        lock.lock();
+        ++ring.consumed[b];
+        if (!go) ring.stop = true;
+        ring.cv.notify_all(); // a slot may be free, or the end reached
+      } else if (ring.roomToDecode()) {
+        ring.decoding = true;
+        lock.unlock();
+        const bool more = decode(fresh);
+        lock.lock();
+        ring.decoding = false;
+        if (more) ring.slot[ring.produced++ % BatchRing::kSlots].swap(fresh);
+        else ring.done = true;
+        ring.cv.notify_all();
+      } else if (ring.done && ring.consumed[b] == ring.produced) {
+        break;
+      } else {
+        ring.cv.wait(lock); // another band decodes, or this one is a ring ahead
       }
-      bool go = true;
-      for (const DecodedTet& d : *batch) {
-        bands[b]->consume(d);
-        if (b == 0 && !(go = reportProgress(++consumed))) break;
-      }
-      std::lock_guard<std::mutex> lock(ring.m);
-      ++ring.consumed[b];
-      if (!go) ring.stop = true;
-      ring.cv.notify_all();
-      if (!go) break;
     }
   };
   std::vector<std::thread> casters;
   for (size_t b = 1; b < bands.size(); ++b) casters.emplace_back(cast, b);
   cast(0);
   for (auto& th : casters) th.join();
-  producer.join();
 }
 
 /// One slab's bands into the image (and the segment image), their counters added to `out`.

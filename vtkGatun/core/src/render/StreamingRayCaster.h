@@ -1,6 +1,6 @@
-// The streaming ray caster: decodes the tetrahedra on one thread, classifies each once against
+// The streaming ray caster: decodes the tetrahedra in batches, classifies each once against
 // the view, and hands them in decode order to one TileCaster per band of image rows, each band
-// on its own core. When the rays of the whole image would need more than
+// on its own core (a band with no batch left decodes the next). When the rays of the whole image would need more than
 // RenderOptions::maxWalkerBytes (and the stream can be reopened), the image is rendered in
 // slabs of rows, one pass over the stream each. Traversal lives in TileCaster.h; optics in
 // Optics.h; the predicate in CameraSpace.h; the large buffers in PageArray.h.

@@ -17,7 +17,7 @@ namespace gatun {
 
 constexpr uint32_t kNone = 0xFFFFFFFFu;
 
-/// A tetrahedron as the decoding thread hands it over: adjacency plus copies of what the casters
+/// A tetrahedron as the decoding side hands it over: adjacency plus copies of what the casters
 /// need, so they never read the stream's growing vertex table, and everything about it that
 /// depends only on the tetrahedron and the view (computed there, once for every band).
 struct DecodedTet {
