@@ -43,6 +43,7 @@ void TileCaster::setup(const Crossing* begin, const Crossing* end) {
   const uint32_t npix = uint32_t(Row1 - Row0) * W;
   const size_t n = size_t(end - begin);
   Rays.reserve(n);
+  RayNext.reserve(n);
   auto addRay = [&](const Crossing& c, int8_t dir) {
     SubRay r;
     r.t = r.t0 = c.t;
@@ -51,9 +52,7 @@ void TileCaster::setup(const Crossing* begin, const Crossing* end) {
     r.face = c.face;
     r.i = uint16_t(c.pixel % W);
     r.j = uint16_t(c.pixel / W);
-    r.next = Faces[c.face].rays;
-    Faces[c.face].rays = uint32_t(Rays.size());
-    Rays.push_back(r);
+    addWalker(r);
   };
   for (const Crossing* i = begin; i < end;) {
     const Crossing* j = i;
@@ -94,7 +93,7 @@ uint32_t TileCaster::newFace(const uint32_t v[3], bool boundary) {
 void TileCaster::freeFace(uint32_t id) {
   LiveFace& f = Faces[id];
   for (uint32_t r = f.rays; r != kNone;) { // nobody can take these any more
-    uint32_t n = Rays[r].next;
+    uint32_t n = RayNext[r];
     if (!Rays[r].done) {
       ++Dropped;
       finishRay(r);
@@ -223,9 +222,7 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
       r.face = fid;
       r.i = uint16_t(i);
       r.j = uint16_t(j);
-      r.next = Faces[fid].rays;
-      Faces[fid].rays = uint32_t(Rays.size());
-      Rays.push_back(r); // grows by a quarter: the walkers are the largest thing the engine holds
+      addWalker(r);
       ++Spawned;
       C.peakRaysInFlight = std::max<uint64_t>(C.peakRaysInFlight, ++RaysInFlight);
     }
@@ -320,7 +317,7 @@ void TileCaster::finishRay(uint32_t r) {
 
 /// The walkers on this face end here: their runs stop at a transparent tetrahedron (not dropped).
 void TileCaster::endAttached(uint32_t fid) {
-  for (uint32_t r = Faces[fid].rays; r != kNone; r = Rays[r].next) finishRay(r);
+  for (uint32_t r = Faces[fid].rays; r != kNone; r = RayNext[r]) finishRay(r);
   Faces[fid].rays = kNone;
 }
 
@@ -466,8 +463,15 @@ void TileCaster::attach(uint32_t r, uint32_t fid) {
     return;
   }
   Rays[r].face = fid;
-  Rays[r].next = f.rays;
+  RayNext[r] = f.rays;
   f.rays = r;
+}
+
+void TileCaster::addWalker(const SubRay& r) {
+  LiveFace& f = Faces[r.face];
+  RayNext.push_back(f.rays);
+  f.rays = uint32_t(Rays.size());
+  Rays.push_back(r); // grows by a quarter: the walkers are the largest thing the engine holds
 }
 
 void TileCaster::process(uint32_t tid) {
@@ -477,9 +481,11 @@ void TileCaster::process(uint32_t tid) {
   taken.clear();
   for (int k = 0; k < 4; ++k) {
     LiveFace& f = Faces[t.face[k]];
-    for (uint32_t r = f.rays; r != kNone; r = Rays[r].next) taken.push_back(r);
+    for (uint32_t r = f.rays; r != kNone; r = RayNext[r]) taken.push_back(r);
     f.rays = kNone;
   }
+  // Every step of a walker starts with a cache miss on it: ask for all of them at once.
+  for (uint32_t r : taken) __builtin_prefetch(&Rays[r]);
   if (!taken.empty()) {
     if (X.touched) X.touched[t.index >> 6].fetch_or(uint64_t(1) << (t.index & 63), std::memory_order_relaxed);
     else ++C.tetsTouched;
@@ -562,7 +568,7 @@ void TileCaster::finish() {
   sample();
   forceRemaining();
   for (uint32_t f = 0; f < Faces.size(); ++f)
-    for (uint32_t r = Faces[f].rays; r != kNone; r = Rays[r].next)
+    for (uint32_t r = Faces[f].rays; r != kNone; r = RayNext[r])
       if (!Rays[r].done) {
         ++Dropped;
         finishRay(r);
@@ -606,6 +612,7 @@ void TileCaster::buildRuns() {
   }
   PixelRuns[npix] = uint32_t(RunEntry.size());
   Rays.release(); // composited: only the runs are needed now
+  RayNext.release();
 }
 
 // ---- output -------------------------------------------------------------------------------
@@ -629,7 +636,7 @@ void TileCaster::compose(Image& image, SegmentImage* out, uint32_t base) const {
 }
 
 uint64_t TileCaster::bytes() const {
-  return Rays.capacity() * sizeof(SubRay) + (PixelStamp.capacity() + PixelRay.capacity()) * 4 +
+  return Rays.capacity() * sizeof(SubRay) + (RayNext.capacity() + PixelStamp.capacity() + PixelRay.capacity()) * 4 +
          Faces.bytes() + Tets.bytes() +
          TokenFace.capacity() * 4 + (FreeFaces.capacity() + FreeTets.capacity() + Queue.capacity()) * 4;
 }

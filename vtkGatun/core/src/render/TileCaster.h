@@ -39,9 +39,10 @@ struct DecodedTet {
 /// alone covers the run by itself. The walkers that start on the boundary are set up first, in
 /// pairs per segment; those that start next to transparent tetrahedra are spawned when both
 /// sides of their face are known. One cache line, colour included: rays are visited in decode
-/// order, i.e. all over the array, and every step then costs one cache miss.
+/// order, i.e. all over the array, and every step then costs one cache miss. The list of rays
+/// attached to a face is kept apart (TileCaster::RayNext): walking it then touches a small
+/// dense array, and the rays themselves can be fetched all at once.
 struct alignas(64) SubRay {
-  uint32_t next = kNone;  // next ray attached to the same face
   uint32_t face = kNone;  // face it is attached to
   uint32_t mate = kNone;  // the walker it met, the other end of its run
   double t = 0, s = 0;    // position along the ray and scalar there
@@ -161,6 +162,7 @@ private:
   void forceRemaining();
   void edges(const LiveTet& t, EdgeLine e[6], uint8_t& flip) const;
   void attach(uint32_t ray, uint32_t face);
+  void addWalker(const SubRay& r); // a new walker, attached to r.face
   void advance(uint32_t ray, uint32_t tet, const EdgeLine e[6], uint8_t flip);
   void meet(uint32_t front, uint32_t back, uint32_t tet);
   void finishRay(uint32_t ray);
@@ -180,6 +182,7 @@ private:
   const CastContext& X;
   int Row0, Row1;
   PageArray<SubRay> Rays;
+  PageArray<uint32_t> RayNext;         // per walker: the next one attached to the same face
   PageArray<uint32_t> PixelStamp, PixelRay; // per band pixel: which walker a tetrahedron took
   std::vector<uint32_t> PixelRuns;     // per band pixel: first run (after finish())
   PageArray<double> RunEntry;          // per run: where it starts along the ray
