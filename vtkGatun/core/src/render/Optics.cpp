@@ -65,12 +65,14 @@ double meanTransmittance(double D, double E) {
   if (std::max(D, E) < 0.02) {
     // Small depths (most pieces of a fine mesh): Psi = sum_n (-1)^n / n! int_0^1 (D u + a u^2)^n du
     // to 4th order, error below 3e-11.
+    // Multiplications by the reciprocals: divisions by the constants took most of its time.
+    constexpr double k3 = 1.0 / 3, k5 = 1.0 / 5, k7 = 1.0 / 7, k9 = 1.0 / 9, k6 = 1.0 / 6, k24 = 1.0 / 24;
     const double D2 = D * D, a2 = a * a;
-    const double i1 = D / 2 + a / 3;
-    const double i2 = D2 / 3 + D * a / 2 + a2 / 5;
-    const double i3 = D2 * D / 4 + 3 * D2 * a / 5 + D * a2 / 2 + a2 * a / 7;
-    const double i4 = D2 * D2 / 5 + 2 * D2 * D * a / 3 + 6 * D2 * a2 / 7 + D * a2 * a / 2 + a2 * a2 / 9;
-    return 1 - i1 + i2 / 2 - i3 / 6 + i4 / 24;
+    const double i1 = D * 0.5 + a * k3;
+    const double i2 = D2 * k3 + D * a * 0.5 + a2 * k5;
+    const double i3 = D2 * D * 0.25 + D2 * a * (3 * k5) + D * a2 * 0.5 + a2 * a * k7;
+    const double i4 = D2 * D2 * k5 + D2 * D * a * (2 * k3) + D2 * a2 * (6 * k7) + D * a2 * a * 0.5 + a2 * a2 * k9;
+    return 1 - i1 + i2 * 0.5 - i3 * k6 + i4 * k24;
   }
   if (std::max(D, E) <= 1.0) {
     // Moderate depths (nearly every piece of a real mesh): about the middle, u = 1/2 + v,

@@ -137,18 +137,26 @@ void StreamingRayCaster::projectBoundary(int row0, int row1, PageArray<Crossing>
     for (uint32_t i = uint32_t(part); i < nb; i += uint32_t(nt))
       forEachCrossing(i, row0, row1, [&](const Crossing& c) { parts[size_t(part)]->push_back(c); });
   });
-  // One buffer of the exact size, each part freed once copied: the crossings are the largest
-  // thing of the setup, and growing them would double the peak.
-  size_t total = 0;
-  for (const auto& part : parts) total += part->size();
-  crossings.release();
-  crossings.reserve(total);
+  // Bucketed by row into one buffer of the exact size, each part freed once copied (the
+  // crossings are the largest thing of the setup, and growing them would double the peak);
+  // then every row sorted on its own, the rows split over the threads. One sort of the whole
+  // slab was most of the setup.
+  const uint32_t W = uint32_t(Cam.width);
+  const size_t rows = size_t(row1 - row0);
+  std::vector<size_t> rowStart(rows + 1, 0);
+  for (const auto& part : parts)
+    for (const Crossing& c : *part) ++rowStart[c.pixel / W - uint32_t(row0) + 1];
+  for (size_t r = 0; r < rows; ++r) rowStart[r + 1] += rowStart[r];
+  crossings.assignZero(rowStart[rows]);
+  std::vector<size_t> at(rowStart.begin(), rowStart.end() - 1);
   for (auto& part : parts) {
-    for (const Crossing& c : *part) crossings.push_back(c);
+    for (const Crossing& c : *part) crossings[at[c.pixel / W - uint32_t(row0)]++] = c;
     part->release();
   }
-  std::sort(crossings.begin(), crossings.end(), [](const Crossing& a, const Crossing& b) {
-    return a.pixel != b.pixel ? a.pixel < b.pixel : a.t < b.t;
+  inParallel(nt, [&](int part) {
+    for (size_t r = size_t(part); r < rows; r += size_t(nt))
+      std::sort(crossings.data() + rowStart[r], crossings.data() + rowStart[r + 1],
+                [](const Crossing& a, const Crossing& b) { return a.pixel != b.pixel ? a.pixel < b.pixel : a.t < b.t; });
   });
 }
 
@@ -453,19 +461,22 @@ Status StreamingRayCaster::runSlab(int row0, int row1, int nthreads, const std::
   const uint32_t W = uint32_t(Cam.width);
   const Crossing* at = crossings.data();
   const Crossing* end = crossings.data() + crossings.size();
+  std::vector<std::pair<const Crossing*, const Crossing*>> share;
   for (int b = 0; b < nbands; ++b) {
     bands.emplace_back(new TileCaster(ctx, rows[size_t(b)], rows[size_t(b) + 1]));
     const Crossing* stop = at;
     while (stop < end && stop->pixel / W < uint32_t(rows[size_t(b) + 1])) ++stop;
     bands.back()->start = Start;
-    bands.back()->setup(at, stop);
+    share.emplace_back(at, stop);
     at = stop;
   }
+  // Setting up and finishing a band touch only its own buffers: each on a thread of its own.
+  inParallel(nbands, [&](int b) { bands[size_t(b)]->setup(share[size_t(b)].first, share[size_t(b)].second); });
   crossings.release(); // the bands hold their walkers now
   if (nbands > 1) runBands(bands);
   else runSerial(*bands[0]);
   if (!Cur->status()) return Cur->status();
-  for (auto& b : bands) b->finish();
+  inParallel(nbands, [&](int b) { bands[size_t(b)]->finish(); });
   gather(bands, image, total);
   return Status::ok();
 }

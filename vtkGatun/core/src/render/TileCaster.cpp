@@ -353,8 +353,8 @@ bool TileCaster::exitFace(const LiveTet& t, const EdgeLine e[6], uint8_t flip, d
     const int a = kFace[k][0], b = kFace[k][1], c = kFace[k][2];
     const double sab = sd[a][b], sbc = sd[b][c], sca = sd[c][a];
     if (!((sab > 0 && sbc > 0 && sca > 0) || (sab < 0 && sbc < 0 && sca < 0))) continue;
-    const double sum = sab + sbc + sca;
-    const double w[3] = {sbc / sum, sca / sum, sab / sum};
+    const double inv = 1.0 / (sab + sbc + sca); // one division, not three: this runs per ray step
+    const double w[3] = {sbc * inv, sca * inv, sab * inv};
     const double z = w[0] * t.c[a][2] + w[1] * t.c[b][2] + w[2] * t.c[c][2];
     // With consistent sides there is exactly one; otherwise the nearest in the walking
     // direction (depth grows with the ray parameter).
