@@ -1013,6 +1013,65 @@ TEST(RenderStream, TransparentRegionsInside) {
     }
 }
 
+TEST(RenderStream, BandsOfRowsGiveTheImageOfOneThread) {
+  // Bands take blocks of 64 rows in turn: 300 rows in 2 bands interleave (5 blocks), in 3 and
+  // 8 they do not (one block each, 38 rows in 8). Whatever the cut, every pixel gets the image
+  // of one thread, the segment image lists each pixel's segments in place, and the peaks of
+  // what all bands held at once are below the sum of the whole mesh.
+  Mesh m = boxSx(12);
+  m.pointData = AttributeSet{};
+  addPointScalar(m, "s", smoothField);
+  const std::vector<uint8_t> bytes = encodeMesh(m);
+  const Camera cam = makeCamera({2.4, 1.6, 2.1}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 45, 160, 300);
+  const TransferFunction tf = testTransferFunction(0.3);
+  auto run = [&](int threads, SegmentImage* seg, RenderCounters& k) {
+    TetStream stream;
+    StreamOptions so;
+    so.pointArrays = {"s"};
+    EXPECT_TRUE(stream.open(bytes.data(), bytes.size(), so).isOk());
+    RenderOptions ro;
+    ro.threads = threads;
+    ro.segments = seg;
+    Image im;
+    const Status st = renderStream(stream, ScalarSelection{}, cam, tf, ro, im, &k);
+    EXPECT_TRUE(st.isOk()) << st.message();
+    return im;
+  };
+  RenderCounters one;
+  const Image ref = run(1, nullptr, one);
+  ASSERT_GT(one.segments, 1000u);
+  for (int threads : {2, 3, 8}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    SegmentImage seg;
+    RenderCounters k;
+    const Image im = run(threads, &seg, k);
+    const ImageErrors e = compareImages(im, ref);
+    EXPECT_LE(e.maxAbsAll, 1e-5) << e.levels();
+    EXPECT_EQ(k.raysDropped, 0u);
+    EXPECT_EQ(k.segments, one.segments);
+    EXPECT_EQ(k.pieces, one.pieces);
+    EXPECT_EQ(k.tetsTouched, one.tetsTouched);
+    EXPECT_EQ(k.tetsTouched + k.tetsSkipped, m.tetCount());
+    EXPECT_LT(k.peakLiveTets, m.tetCount());
+    EXPECT_GE(k.peakRaysInFlight, one.peakRaysInFlight); // all walkers are set up before the stream
+    // The segments of every pixel, in place and front to back, composite to its colour.
+    ASSERT_EQ(seg.first.size(), size_t(cam.width) * cam.height + 1);
+    double worst = 0;
+    for (size_t p = 0; p + 1 < seg.first.size(); ++p) {
+      ASSERT_LE(seg.first[p], seg.first[p + 1]);
+      double acc[4] = {0, 0, 0, 0};
+      for (uint32_t q = seg.first[p]; q < seg.first[p + 1]; ++q) {
+        if (q > seg.first[p]) EXPECT_LE(seg.entry[q - 1], seg.entry[q]);
+        const double t = 1 - acc[3];
+        for (int c = 0; c < 4; ++c) acc[c] += t * seg.rgba[4 * size_t(q) + c];
+      }
+      for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(acc[c] - im.rgba[4 * p + c]));
+    }
+    EXPECT_EQ(seg.first.back(), seg.entry.size());
+    EXPECT_LE(worst, 1e-6);
+  }
+}
+
 TEST(RenderStream, CellScalars) {
   const Case cases[] = {prepare("box c=x n=8", boxSx(8), true), prepare("nested shells", nestedShells(10), true)};
   for (const Case& c : cases) {

@@ -45,7 +45,7 @@ constexpr double kBoxMargin = 1e-6;
 /// one itself (one at a time: the stream is sequential), unless it is a whole ring ahead of the
 /// slowest band: a slot is refilled only once every band has passed it.
 struct BatchRing {
-  static constexpr size_t kSlots = 6, kBatch = 1024;
+  static constexpr size_t kSlots = 16, kBatch = 1024, kAhead = 4;
   std::mutex m;
   std::condition_variable cv;
   std::vector<std::vector<DecodedTet>> slot = std::vector<std::vector<DecodedTet>>(kSlots);
@@ -126,8 +126,9 @@ std::vector<uint64_t> StreamingRayCaster::crossingsPerRow() const {
 }
 
 /// Every boundary crossing of every pixel ray of rows [row0, row1), sorted by pixel, then
-/// along the ray.
-void StreamingRayCaster::projectBoundary(int row0, int row1, PageArray<Crossing>& crossings) const {
+/// along the ray; those of row j from rowStart[j - row0] on.
+void StreamingRayCaster::projectBoundary(int row0, int row1, PageArray<Crossing>& crossings,
+                                         std::vector<size_t>& rowStart) const {
   const uint32_t nb = uint32_t(Cur->boundaryFaces().size() / 3);
   // Back-projection splits over the threads (read-only on the stream).
   const int nt = std::max(1, std::min(Opt.threads, 8));
@@ -143,7 +144,7 @@ void StreamingRayCaster::projectBoundary(int row0, int row1, PageArray<Crossing>
   // slab was most of the setup.
   const uint32_t W = uint32_t(Cam.width);
   const size_t rows = size_t(row1 - row0);
-  std::vector<size_t> rowStart(rows + 1, 0);
+  rowStart.assign(rows + 1, 0);
   for (const auto& part : parts)
     for (const Crossing& c : *part) ++rowStart[c.pixel / W - uint32_t(row0) + 1];
   for (size_t r = 0; r < rows; ++r) rowStart[r + 1] += rowStart[r];
@@ -308,7 +309,18 @@ void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& band
     uint64_t consumed = 0;
     std::unique_lock<std::mutex> lock(ring.m);
     while (!ring.stop) {
-      if (ring.consumed[b] < ring.produced) {
+      // Decoding goes first while this band has few batches ahead of it: a band that waited
+      // for a batch to be decoded would leave its core idle.
+      if (ring.roomToDecode() && ring.produced - ring.consumed[b] < BatchRing::kAhead) {
+        ring.decoding = true;
+        lock.unlock();
+        const bool more = decode(fresh);
+        lock.lock();
+        ring.decoding = false;
+        if (more) ring.slot[ring.produced++ % BatchRing::kSlots].swap(fresh);
+        else ring.done = true;
+        ring.cv.notify_all();
+      } else if (ring.consumed[b] < ring.produced) {
         const std::vector<DecodedTet>& batch = ring.slot[ring.consumed[b] % BatchRing::kSlots];
         lock.unlock();
         bool go = true;
@@ -320,15 +332,6 @@ void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& band
         ++ring.consumed[b];
         if (!go) ring.stop = true;
         ring.cv.notify_all(); // a slot may be free, or the end reached
-      } else if (ring.roomToDecode()) {
-        ring.decoding = true;
-        lock.unlock();
-        const bool more = decode(fresh);
-        lock.lock();
-        ring.decoding = false;
-        if (more) ring.slot[ring.produced++ % BatchRing::kSlots].swap(fresh);
-        else ring.done = true;
-        ring.cv.notify_all();
       } else if (ring.done && ring.consumed[b] == ring.produced) {
         break;
       } else {
@@ -342,27 +345,32 @@ void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& band
   for (auto& th : casters) th.join();
 }
 
-/// One slab's bands into the image (and the segment image), their counters added to `out`.
-void StreamingRayCaster::gather(const std::vector<std::unique_ptr<TileCaster>>& bands, Image& image,
-                                RenderCounters& out) {
+/// One slab's bands into the image (and the segment image, row by row: the bands' rows
+/// interleave), their counters added to `out`.
+void StreamingRayCaster::gather(const std::vector<std::unique_ptr<TileCaster>>& bands, const LiveTally* tally,
+                                int row0, int row1, Image& image, RenderCounters& out) {
   SegmentImage* seg = Opt.segments;
+  uint32_t next = uint32_t(seg ? seg->entry.size() : 0);
+  if (seg) {
+    uint64_t n = next;
+    for (const auto& b : bands) n += b->segmentCount();
+    seg->entry.resize(size_t(n));
+    seg->rgba.resize(size_t(n) * 4);
+  }
+  for (int j = row0; j < row1; ++j)
+    for (const auto& b : bands)
+      if (b->rows().local(j) >= 0) b->composeRow(j, image, seg, next);
   RenderCounters c;
   bool first = true;
   for (const auto& b : bands) {
-    const uint32_t base = uint32_t(seg ? seg->entry.size() : 0);
-    if (seg) {
-      seg->entry.resize(base + b->segmentCount());
-      seg->rgba.resize(size_t(base + b->segmentCount()) * 4);
-    }
-    b->compose(image, seg, base);
     const RenderCounters& k = b->counters();
     c.tetsTouched += k.tetsTouched;
     c.tetsForced += k.tetsForced;
-    // Peaks: the sum of the bands' peaks (an upper bound of what was alive at once).
-    c.peakLiveTets += k.peakLiveTets;
-    c.peakLiveFaces += k.peakLiveFaces;
-    c.peakRaysInFlight += k.peakRaysInFlight;
-    c.peakBytes += k.peakBytes;
+    // Peaks: held at once by all bands (LiveTally), at least any band's own.
+    c.peakLiveTets = std::max(c.peakLiveTets, k.peakLiveTets);
+    c.peakLiveFaces = std::max(c.peakLiveFaces, k.peakLiveFaces);
+    c.peakRaysInFlight = std::max(c.peakRaysInFlight, k.peakRaysInFlight);
+    c.peakBytes = std::max(c.peakBytes, k.peakBytes);
     c.segments += k.segments;
     c.pieces += k.pieces;
     c.raysDropped += k.raysDropped;
@@ -371,6 +379,12 @@ void StreamingRayCaster::gather(const std::vector<std::unique_ptr<TileCaster>>& 
       c.firstPartialSeconds = k.firstPartialSeconds;
       first = false;
     }
+  }
+  if (tally) {
+    c.peakLiveTets = std::max(c.peakLiveTets, tally->peak(0));
+    c.peakLiveFaces = std::max(c.peakLiveFaces, tally->peak(1));
+    c.peakRaysInFlight = std::max(c.peakRaysInFlight, tally->peak(2));
+    c.peakBytes = std::max(c.peakBytes, tally->peak(3));
   }
   if (!Touched.empty()) {
     c.tetsTouched = 0;
@@ -433,7 +447,7 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
       Cur = Owned.get();
       Decoded = FreedAtOnce = Transparent = 0;
     }
-    const Status s = runSlab(slabs[size_t(Pass)], slabs[size_t(Pass) + 1], nthreads, perRow, image, total);
+    const Status s = runSlab(slabs[size_t(Pass)], slabs[size_t(Pass) + 1], nthreads, image, total);
     if (!s) return s;
   }
   if (SegmentImage* seg = Opt.segments) seg->first[npix] = uint32_t(seg->entry.size());
@@ -443,41 +457,36 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
 }
 
 /// Rows [row0, row1) in one pass over the stream: one band per thread.
-Status StreamingRayCaster::runSlab(int row0, int row1, int nthreads, const std::vector<uint64_t>& perRow, Image& image,
-                                   RenderCounters& total) {
+Status StreamingRayCaster::runSlab(int row0, int row1, int nthreads, Image& image, RenderCounters& total) {
   PageArray<Crossing> crossings;
-  projectBoundary(row0, row1, crossings);
-  // One band per thread: two bands per thread balanced no better here (measured), and every
-  // tetrahedron straddling a band edge is admitted by both bands.
+  std::vector<size_t> rowStart;
+  projectBoundary(row0, row1, crossings, rowStart);
+  // One band per thread, each in blocks of rows spread over the slab (about eight per band on
+  // large images). A tetrahedron straddling two blocks is admitted by both bands, so blocks
+  // are at least 64 rows, and small images are cut in one block per band.
   const int nbands = std::max(1, std::min(nthreads, row1 - row0));
-  const std::vector<int> rows = splitRows(perRow, row0, row1, nbands);
+  const int rows = row1 - row0, perBand = (rows + nbands - 1) / nbands;
+  const int block = std::max(rows / (8 * nbands), std::min(64, perBand));
   Touched.clear();
   if (nbands > 1) Touched = std::vector<std::atomic<uint64_t>>(size_t(Cur->info().tets / 64 + 1));
   const LinearTransferFunction linear(Tf);
+  LiveTally tally{size_t(nbands)};
   const CastContext ctx{View, Tf, linear, Opt, Scalar.cellData,
                         Opt.sampleDistance > 0 ? Opt.sampleDistance : Tf.unitDistance / 4, Limit,
-                        Cur->boundaryFaces(), Touched.empty() ? nullptr : Touched.data()};
+                        Cur->boundaryFaces(), Touched.empty() ? nullptr : Touched.data(), nbands > 1 ? &tally : nullptr};
   std::vector<std::unique_ptr<TileCaster>> bands;
-  const uint32_t W = uint32_t(Cam.width);
-  const Crossing* at = crossings.data();
-  const Crossing* end = crossings.data() + crossings.size();
-  std::vector<std::pair<const Crossing*, const Crossing*>> share;
   for (int b = 0; b < nbands; ++b) {
-    bands.emplace_back(new TileCaster(ctx, rows[size_t(b)], rows[size_t(b) + 1]));
-    const Crossing* stop = at;
-    while (stop < end && stop->pixel / W < uint32_t(rows[size_t(b) + 1])) ++stop;
+    bands.emplace_back(new TileCaster(ctx, BandRows(Cam.height, row0, row1, block, nbands, b), size_t(b)));
     bands.back()->start = Start;
-    share.emplace_back(at, stop);
-    at = stop;
   }
   // Setting up and finishing a band touch only its own buffers: each on a thread of its own.
-  inParallel(nbands, [&](int b) { bands[size_t(b)]->setup(share[size_t(b)].first, share[size_t(b)].second); });
+  inParallel(nbands, [&](int b) { bands[size_t(b)]->setup(crossings.data(), rowStart, row0); });
   crossings.release(); // the bands hold their walkers now
   if (nbands > 1) runBands(bands);
   else runSerial(*bands[0]);
   if (!Cur->status()) return Cur->status();
   inParallel(nbands, [&](int b) { bands[size_t(b)]->finish(); });
-  gather(bands, image, total);
+  gather(bands, ctx.tally, row0, row1, image, total);
   return Status::ok();
 }
 

@@ -48,10 +48,9 @@ private:
   template <typename Visit> void forEachCrossing(uint32_t face, int row0, int row1, Visit&& visit) const;
   template <typename Work> void inParallel(int parts, Work&& work) const;
   std::vector<uint64_t> crossingsPerRow() const;
-  void projectBoundary(int row0, int row1, PageArray<Crossing>& crossings) const;
+  void projectBoundary(int row0, int row1, PageArray<Crossing>& crossings, std::vector<size_t>& rowStart) const;
   static std::vector<int> splitRows(const std::vector<uint64_t>& perRow, int row0, int row1, int parts);
-  Status runSlab(int row0, int row1, int nthreads, const std::vector<uint64_t>& perRow, Image& image,
-                 RenderCounters& total);
+  Status runSlab(int row0, int row1, int nthreads, Image& image, RenderCounters& total);
 
   // decoding side, per tetrahedron
   void fill(DecodedTet& d);
@@ -62,7 +61,8 @@ private:
   bool reportProgress(uint64_t consumed); // false: cancelled
   void runSerial(TileCaster& band);
   void runBands(std::vector<std::unique_ptr<TileCaster>>& bands);
-  void gather(const std::vector<std::unique_ptr<TileCaster>>& bands, Image& image, RenderCounters& counters);
+  void gather(const std::vector<std::unique_ptr<TileCaster>>& bands, const LiveTally* tally, int row0, int row1,
+              Image& image, RenderCounters& counters);
 
   TetStream* Cur;                      // the stream of this pass
   std::unique_ptr<TetStream> Owned;    // reopened for passes after the first

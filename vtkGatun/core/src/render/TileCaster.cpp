@@ -31,17 +31,47 @@ template <typename Array> uint32_t takeSlot(std::vector<uint32_t>& freed, Array&
 
 } // namespace
 
-TileCaster::TileCaster(const CastContext& ctx, int row0, int row1) : X(ctx), Row0(row0), Row1(row1) {}
+BandRows::BandRows(int height, int row0, int row1, int block, int bands, int band)
+    : Local(size_t(height), -1), Before(size_t(height) + 1, 0) {
+  for (int j = row0; j < row1; ++j)
+    if (((j - row0) / block) % bands == band) {
+      Local[size_t(j)] = int(Rows.size());
+      Rows.push_back(j);
+    }
+  for (int j = 0; j < height; ++j) Before[size_t(j) + 1] = Before[size_t(j)] + (Local[size_t(j)] >= 0 ? 1 : 0);
+}
+
+bool BandRows::any(int lo, int hi) const {
+  const int n = int(Local.size());
+  lo = std::max(lo, 0);
+  hi = std::min(hi, n - 1);
+  return lo <= hi && Before[size_t(hi) + 1] > Before[size_t(lo)];
+}
+
+void LiveTally::publish(size_t band, const uint64_t figures[kFigures]) {
+  for (int f = 0; f < kFigures; ++f) now[band * kFigures + size_t(f)].store(figures[f], std::memory_order_relaxed);
+  for (int f = 0; f < kFigures; ++f) {
+    uint64_t sum = 0;
+    for (size_t b = 0; b < now.size() / kFigures; ++b) sum += now[b * kFigures + size_t(f)].load(std::memory_order_relaxed);
+    uint64_t seen = peaks[f].load(std::memory_order_relaxed);
+    while (sum > seen && !peaks[f].compare_exchange_weak(seen, sum, std::memory_order_relaxed)) {
+    }
+  }
+}
+
+TileCaster::TileCaster(const CastContext& ctx, BandRows rows, size_t index)
+    : X(ctx), Band(std::move(rows)), Index(index) {}
 
 // The band's boundary faces, and two walkers per segment of every pixel ray: the crossings of
 // a ray's whole line, sorted along it, alternate in / out (the boundary is closed), also when
 // the eye is inside the mesh or the near plane cuts it.
-void TileCaster::setup(const Crossing* begin, const Crossing* end) {
+void TileCaster::setup(const Crossing* crossings, const std::vector<size_t>& rowStart, int row0) {
   const uint32_t nb = uint32_t(X.boundary.size() / 3);
   for (uint32_t i = 0; i < nb; ++i) newFace(&X.boundary[3 * i], true);
   const uint32_t W = uint32_t(X.view.width);
-  const uint32_t npix = uint32_t(Row1 - Row0) * W;
-  const size_t n = size_t(end - begin);
+  const uint32_t npix = uint32_t(Band.rows().size()) * W;
+  size_t n = 0;
+  for (int j : Band.rows()) n += rowStart[size_t(j - row0) + 1] - rowStart[size_t(j - row0)];
   Rays.reserve(n);
   RayNext.reserve(n);
   auto addRay = [&](const Crossing& c, int8_t dir) {
@@ -54,27 +84,30 @@ void TileCaster::setup(const Crossing* begin, const Crossing* end) {
     r.j = uint16_t(c.pixel / W);
     addWalker(r);
   };
-  for (const Crossing* i = begin; i < end;) {
-    const Crossing* j = i;
-    while (j < end && j->pixel == i->pixel) ++j;
-    const double lim = X.limit[i->pixel];
-    // Along the whole line the crossings pair up (the boundary is closed; an odd last one, from a
-    // non-manifold boundary, has no partner and is ignored). A segment is walked from both of its
-    // boundary ends even where the near or far plane or opaque geometry cuts it: only the
-    // integration is clipped to [0, limit]. Rays then never start or end inside a tetrahedron,
-    // which the readiness argument needs.
-    for (const Crossing* k = i; k + 1 < j; k += 2) {
-      if (k[1].t <= 0 || k[0].t >= lim) continue; // wholly behind the origin or beyond the limit
-      addRay(k[0], 1);  // from the front
-      addRay(k[1], -1); // from the back
+  for (int row : Band.rows()) {
+    const Crossing* end = crossings + rowStart[size_t(row - row0) + 1];
+    for (const Crossing* i = crossings + rowStart[size_t(row - row0)]; i < end;) {
+      const Crossing* j = i;
+      while (j < end && j->pixel == i->pixel) ++j;
+      const double lim = X.limit[i->pixel];
+      // Along the whole line the crossings pair up (the boundary is closed; an odd last one, from a
+      // non-manifold boundary, has no partner and is ignored). A segment is walked from both of its
+      // boundary ends even where the near or far plane or opaque geometry cuts it: only the
+      // integration is clipped to [0, limit]. Rays then never start or end inside a tetrahedron,
+      // which the readiness argument needs.
+      for (const Crossing* k = i; k + 1 < j; k += 2) {
+        if (k[1].t <= 0 || k[0].t >= lim) continue; // wholly behind the origin or beyond the limit
+        addRay(k[0], 1);  // from the front
+        addRay(k[1], -1); // from the back
+      }
+      i = j;
     }
-    i = j;
   }
   PixelStamp.assignZero(npix); // stamps start at 1: no pixel is taken yet
   PixelRay.assignZero(npix);   // read only where the stamp matches
   RaysInFlight = Rays.size();
   C.segments = Rays.size() / 2;
-  C.peakRaysInFlight = RaysInFlight;
+  sample(); // every walker is in flight now: often the peak
 }
 
 // ---- faces and tetrahedra -----------------------------------------------------------------
@@ -210,8 +243,9 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
   double box[4];
   const bool bounded = X.view.screenBox(corners, 3, box);
   int i0, i1, j0, j1;
-  if (!X.view.pixelsOf(box, bounded, kSearchMargin, Row0, Row1, i0, i1, j0, j1)) return;
-  for (int j = j0; j <= j1; ++j)
+  if (!X.view.pixelsOf(box, bounded, kSearchMargin, Band.first(), Band.last() + 1, i0, i1, j0, j1)) return;
+  for (int j = j0; j <= j1; ++j) {
+    if (Band.local(j) < 0) continue; // another band's row
     for (int i = i0; i <= i1; ++i) {
       SubRay r;
       if (!X.view.crossing(i, j, ids, c, sv, r.t, r.s)) continue;
@@ -226,6 +260,7 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
       ++Spawned;
       C.peakRaysInFlight = std::max<uint64_t>(C.peakRaysInFlight, ++RaysInFlight);
     }
+  }
 }
 
 uint32_t TileCaster::admit(const DecodedTet& dt) {
@@ -371,7 +406,6 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const EdgeLine e[6], uint8_t 
   SubRay& ray = Rays[r];
   const LiveTet& t = Tets[tid];
   const int dir = ray.dir;
-  const uint32_t pixel = pixelOf(ray);
   int k;
   double w[3];
   if (!exitFace(t, e, flip, X.view.X(ray.i), X.view.Y(ray.j), ray.face, dir, k, w)) {
@@ -387,10 +421,10 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const EdgeLine e[6], uint8_t 
   const double s0 = X.cellData ? t.s[0] : ray.s; // cell scalars: the tetrahedron's own value
   if (dir > 0) {
     tx = std::max(tx, ray.t);
-    deliver(r, pixel, 1, s0, sx, ray.t, tx);
+    deliver(r, 1, s0, sx, ray.t, tx);
   } else {
     tx = std::min(tx, ray.t);
-    deliver(r, pixel, -1, sx, s0, tx, ray.t);
+    deliver(r, -1, sx, s0, tx, ray.t);
   }
   ray.t = tx;
   ray.s = sx;
@@ -408,7 +442,7 @@ void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid) {
   SubRay& f = Rays[fr];
   SubRay& b = Rays[br];
   const double sf = X.cellData ? Tets[tid].s[0] : f.s, sb = X.cellData ? Tets[tid].s[0] : b.s;
-  if (b.t > f.t) deliver(fr, pixelOf(f), 1, sf, sb, f.t, b.t);
+  if (b.t > f.t) deliver(fr, 1, sf, sb, f.t, b.t);
   ++C.pieces;
   f.mate = br;
   b.mate = fr;
@@ -425,8 +459,8 @@ Rgba TileCaster::integrate(double s0, double s1, double t0, double t1) const {
 /// pixel's limit], composited over (walkers from the front) or under (from the back) its colour. The
 /// colour is kept in float between pieces: its rounding, ~1e-7 per piece, stays far below an
 /// 8-bit level (the pieces themselves are integrated in double).
-void TileCaster::deliver(uint32_t r, uint32_t pixel, int dir, double s0, double s1, double t0, double t1) {
-  const double a = std::max(t0, 0.0), b = std::min(t1, double(X.limit[pixel]));
+void TileCaster::deliver(uint32_t r, int dir, double s0, double s1, double t0, double t1) {
+  const double a = std::max(t0, 0.0), b = std::min(t1, double(X.limit[imagePixel(Rays[r])]));
   if (!(b > a)) return;
   Rgba piece;
   if (a == t0 && b == t1) {
@@ -495,10 +529,9 @@ void TileCaster::process(uint32_t tid) {
   if (!taken.empty()) edges(t, e, flip);
   // Two walkers of one pixel in one tetrahedron are the two ends of one run (a line crosses a
   // tetrahedron once), coming from opposite sides: they meet here.
-  const uint32_t base = uint32_t(Row0) * uint32_t(X.view.width);
   for (uint32_t r : taken) {
     if (Rays[r].done) continue;
-    const uint32_t pix = pixelOf(Rays[r]) - base;
+    const uint32_t pix = bandPixel(Rays[r]);
     if (PixelStamp[pix] == Stamp) {
       const uint32_t o = PixelRay[pix];
       if (!Rays[o].done && Rays[o].dir != Rays[r].dir) {
@@ -543,11 +576,11 @@ void TileCaster::drainQueue() {
 
 void TileCaster::consume(const DecodedTet& d) {
   ++Consumed;
-  if (d.unreachable || d.rowHi < Row0 || d.rowLo >= Row1) closeSides(d, false);
+  if (d.unreachable || !Band.any(d.rowLo, d.rowHi)) closeSides(d, false);
   else if (d.transparent) closeSides(d, true);
   else admit(d);
   drainQueue();
-  if ((Consumed & 4095) == 0) sample();
+  if ((Consumed & 1023) == 0) sample();
 }
 
 /// The stream is exhausted but some tetrahedra never became ready (a visibility cycle, or
@@ -580,15 +613,14 @@ void TileCaster::finish() {
 /// Every pixel's visible runs, front to back: a walker from the front with the one it met (or
 /// alone), or a walker from the back that met nobody. Runs without colour are left out.
 void TileCaster::buildRuns() {
-  const uint32_t W = uint32_t(X.view.width), base = uint32_t(Row0) * W;
-  const uint32_t npix = uint32_t(Row1 - Row0) * W;
+  const uint32_t npix = uint32_t(Band.rows().size()) * uint32_t(X.view.width);
   // Walkers by pixel (counting sort; the boundary's are in order already, spawned ones not).
   std::vector<uint32_t> first(npix + 1, 0), order(Rays.size());
-  for (const SubRay& r : Rays) ++first[pixelOf(r) - base + 1];
+  for (const SubRay& r : Rays) ++first[bandPixel(r) + 1];
   for (uint32_t p = 0; p < npix; ++p) first[p + 1] += first[p];
   {
     std::vector<uint32_t> at(first.begin(), first.end() - 1);
-    for (uint32_t r = 0; r < Rays.size(); ++r) order[at[pixelOf(Rays[r]) - base]++] = r;
+    for (uint32_t r = 0; r < Rays.size(); ++r) order[at[bandPixel(Rays[r])]++] = r;
   }
   PixelRuns.assign(npix + 1, 0);
   std::vector<std::pair<double, Rgba>> runs;
@@ -617,20 +649,21 @@ void TileCaster::buildRuns() {
 
 // ---- output -------------------------------------------------------------------------------
 
-void TileCaster::compose(Image& image, SegmentImage* out, uint32_t base) const {
-  const uint32_t W = uint32_t(X.view.width), first = uint32_t(Row0) * W;
-  for (uint32_t p = 0; p + 1 < PixelRuns.size(); ++p) {
+void TileCaster::composeRow(int j, Image& image, SegmentImage* out, uint32_t& next) const {
+  const uint32_t W = uint32_t(X.view.width), first = uint32_t(j) * W, local = uint32_t(Band.local(j)) * W;
+  for (uint32_t i = 0; i < W; ++i) {
+    const uint32_t p = local + i;
     Rgba px;
-    if (out) out->first[first + p] = base + PixelRuns[p];
-    for (uint32_t s = PixelRuns[p]; s < PixelRuns[p + 1]; ++s) {
+    if (out) out->first[first + i] = next;
+    for (uint32_t s = PixelRuns[p]; s < PixelRuns[p + 1]; ++s, ++next) {
       const float* c = RunColour[s].c;
       px.over(Rgba{c[0], c[1], c[2], c[3]});
       if (out) {
-        std::memcpy(&out->rgba[size_t(base + s) * 4], c, 4 * sizeof(float));
-        out->entry[base + s] = RunEntry[s];
+        std::memcpy(&out->rgba[size_t(next) * 4], c, 4 * sizeof(float));
+        out->entry[next] = RunEntry[s];
       }
     }
-    float* o = &image.rgba[size_t(first + p) * 4];
+    float* o = &image.rgba[size_t(first + i) * 4];
     o[0] = float(px.r); o[1] = float(px.g); o[2] = float(px.b); o[3] = float(px.a);
   }
 }
@@ -642,8 +675,13 @@ uint64_t TileCaster::bytes() const {
 }
 
 void TileCaster::sample() {
-  C.peakBytes = std::max(C.peakBytes, bytes());
+  const uint64_t held = bytes();
+  C.peakBytes = std::max(C.peakBytes, held);
   C.peakRaysInFlight = std::max(C.peakRaysInFlight, RaysInFlight);
+  if (X.tally) {
+    const uint64_t figures[LiveTally::kFigures] = {LiveTetCount, LiveFaceCount, RaysInFlight, held};
+    X.tally->publish(Index, figures);
+  }
 }
 
 } // namespace gatun

@@ -1,7 +1,7 @@
 // The object-space ray caster of Section 4 over one band of image rows: it consumes the
 // tetrahedra of the stream in decode order, walks the band's rays through them and keeps only
 // what those rays still need. Bands render independently from the same stream (one per core);
-// a tetrahedron whose screen box misses the band only closes its faces there.
+// a tetrahedron whose screen box misses the band's rows only closes its faces there.
 #pragma once
 #include "CameraSpace.h"
 #include "Optics.h"
@@ -115,6 +115,42 @@ struct Crossing {
   double t, s;
 };
 
+/// The image rows of one band: blocks of rows dealt round-robin to the bands. Contiguous bands
+/// took turns being busy, since the decoder sweeps the mesh region by region, and one waited on
+/// the other; interleaved blocks keep both busy.
+class BandRows {
+public:
+  /// Rows [row0, row1) of an image `height` rows high, in blocks of `block` rows, every
+  /// `bands`-th block from block `band` on.
+  BandRows(int height, int row0, int row1, int block, int bands, int band);
+  const std::vector<int>& rows() const { return Rows; }
+  /// The row's index among the band's rows, or -1.
+  int local(int j) const { return Local[size_t(j)]; }
+  /// Whether one of rows [lo, hi] (any integers) is the band's.
+  bool any(int lo, int hi) const;
+  int first() const { return Rows.empty() ? 0 : Rows.front(); }
+  int last() const { return Rows.empty() ? -1 : Rows.back(); }
+
+private:
+  std::vector<int> Rows, Local;
+  std::vector<uint32_t> Before; // per image row j, 0 .. height: the band's rows below j
+};
+
+/// What the bands hold at once, with several bands: each band publishes its own figures now
+/// and then (every 1024 tetrahedra it consumes) and raises the peaks of their sum. A band's own
+/// peaks are exact, but the sum of them would overstate what was held at once: the bands need
+/// not peak together.
+struct LiveTally {
+  static constexpr int kFigures = 4; // live tetrahedra, live faces, rays in flight, bytes
+  explicit LiveTally(size_t bands) : now(bands * kFigures) {}
+  void publish(size_t band, const uint64_t figures[kFigures]);
+  uint64_t peak(int figure) const { return peaks[figure].load(); }
+
+private:
+  std::vector<std::atomic<uint64_t>> now;
+  std::atomic<uint64_t> peaks[kFigures] = {};
+};
+
 /// What the bands share, read-only while they run.
 struct CastContext {
   const ViewFrame& view;
@@ -128,18 +164,21 @@ struct CastContext {
   /// With several bands: one bit per tetrahedron of the stream, set by whichever band walks a
   /// ray through it, so "touched" counts each tetrahedron once (null with one band).
   std::atomic<uint64_t>* touched;
+  LiveTally* tally; // null with one band
 };
 
 class TileCaster {
 public:
-  /// Rows [row0, row1) of the image; `crossings` (sorted by pixel, then t) are the band's.
-  TileCaster(const CastContext& ctx, int row0, int row1);
-  void setup(const Crossing* begin, const Crossing* end);
+  /// Band number `index` of the slab (its slot in the tally).
+  TileCaster(const CastContext& ctx, BandRows rows, size_t index);
+  /// Walkers from the boundary crossings of the band's rows: `crossings` sorted by pixel, then
+  /// t, those of image row j from rowStart[j - row0] to rowStart[j - row0 + 1].
+  void setup(const Crossing* crossings, const std::vector<size_t>& rowStart, int row0);
   void consume(const DecodedTet& d);
   /// The stream is exhausted: force what never became ready, drop what cannot continue.
   void finish();
-  /// The band's pixels and segments into the whole image (segments: from `segmentBase` on).
-  void compose(Image& image, SegmentImage* segments, uint32_t segmentBase) const;
+  /// Image row j (one of the band's) into the image, its segments from `next` on (advanced).
+  void composeRow(int j, Image& image, SegmentImage* segments, uint32_t& next) const;
   /// Visible runs of the band's rays (after finish()), the unit of compositing.
   uint32_t segmentCount() const { return uint32_t(RunEntry.size()); }
   /// Counters of this band (tetsDecoded / touched / skipped are the caller's).
@@ -148,7 +187,7 @@ public:
   uint64_t spawned() const { return Spawned; }
   uint64_t bytes() const;
   std::chrono::steady_clock::time_point start;
-  int row0() const { return Row0; }
+  const BandRows& rows() const { return Band; }
 
 private:
   uint32_t admit(const DecodedTet& t);
@@ -166,7 +205,8 @@ private:
   void advance(uint32_t ray, uint32_t tet, const EdgeLine e[6], uint8_t flip);
   void meet(uint32_t front, uint32_t back, uint32_t tet);
   void finishRay(uint32_t ray);
-  uint32_t pixelOf(const SubRay& r) const { return uint32_t(r.j) * uint32_t(X.view.width) + r.i; } // in the image
+  uint32_t bandPixel(const SubRay& r) const { return uint32_t(Band.local(r.j)) * uint32_t(X.view.width) + r.i; }
+  uint32_t imagePixel(const SubRay& r) const { return uint32_t(r.j) * uint32_t(X.view.width) + r.i; }
   void endAttached(uint32_t face);
   void spawn(uint32_t face, uint32_t into, int k); // walkers on face k of tetrahedron `into`, entering it
   void buildRuns();
@@ -175,12 +215,13 @@ private:
   void freeTet(uint32_t tet);
   void freeFace(uint32_t face);
   uint32_t newFace(const uint32_t v[3], bool boundary);
-  void deliver(uint32_t ray, uint32_t pixel, int dir, double s0, double s1, double t0, double t1);
+  void deliver(uint32_t ray, int dir, double s0, double s1, double t0, double t1);
   Rgba integrate(double s0, double s1, double t0, double t1) const;
   void sample();
 
   const CastContext& X;
-  int Row0, Row1;
+  BandRows Band;
+  size_t Index;
   PageArray<SubRay> Rays;
   PageArray<uint32_t> RayNext;         // per walker: the next one attached to the same face
   PageArray<uint32_t> PixelStamp, PixelRay; // per band pixel: which walker a tetrahedron took
