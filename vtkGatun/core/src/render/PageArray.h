@@ -29,7 +29,9 @@ inline void unmapPages(void* p, size_t bytes) {
   if (p) ::munmap(p, bytes);
 }
 
-/// A growable array of trivially copyable T in one mapping (zero-filled pages).
+/// A growable array of trivially copyable T in one mapping (zero-filled pages). Reserving is
+/// cheap: pages become resident when first written, so a generous reserve() costs address
+/// space only and spares the copies (and page faults) of growing.
 template <typename T> class PageArray {
   static_assert(std::is_trivially_copyable<T>::value, "PageArray moves its elements with memcpy");
 
@@ -50,6 +52,8 @@ public:
   size_t size() const { return Size; }
   bool empty() const { return Size == 0; }
   size_t capacity() const { return Capacity; }
+  /// What is resident at most: the pages written so far.
+  size_t bytesUsed() const { return Size * sizeof(T); }
 
   void reserve(size_t n) {
     if (n <= Capacity) return;

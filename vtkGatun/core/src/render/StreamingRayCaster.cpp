@@ -49,6 +49,9 @@ struct BatchRing {
   std::mutex m;
   std::condition_variable cv;
   std::vector<std::vector<DecodedTet>> slot = std::vector<std::vector<DecodedTet>>(kSlots);
+  BatchRing() {
+    for (auto& s : slot) s.reserve(kBatch); // swapped with the decoding bands' batches
+  }
   uint64_t produced = 0;
   std::vector<uint64_t> consumed; // per band (one thread each)
   bool decoding = false, done = false, stop = false;
@@ -127,13 +130,17 @@ std::vector<uint64_t> StreamingRayCaster::crossingsPerRow() const {
 
 /// Every boundary crossing of every pixel ray of rows [row0, row1), sorted by pixel, then
 /// along the ray; those of row j from rowStart[j - row0] on.
-void StreamingRayCaster::projectBoundary(int row0, int row1, PageArray<Crossing>& crossings,
+void StreamingRayCaster::projectBoundary(int row0, int row1, uint64_t expected, PageArray<Crossing>& crossings,
                                          std::vector<size_t>& rowStart) const {
   const uint32_t nb = uint32_t(Cur->boundaryFaces().size() / 3);
-  // Back-projection splits over the threads (read-only on the stream).
+  // Back-projection splits over the threads (read-only on the stream); each part has room for
+  // all the crossings counted before (address space: only what it writes becomes resident).
   const int nt = std::max(1, std::min(Opt.threads, 8));
   std::vector<std::unique_ptr<PageArray<Crossing>>> parts;
-  for (int part = 0; part < nt; ++part) parts.emplace_back(new PageArray<Crossing>);
+  for (int part = 0; part < nt; ++part) {
+    parts.emplace_back(new PageArray<Crossing>);
+    parts.back()->reserve(size_t(expected) + 1024);
+  }
   inParallel(nt, [&](int part) {
     for (uint32_t i = uint32_t(part); i < nb; i += uint32_t(nt))
       forEachCrossing(i, row0, row1, [&](const Crossing& c) { parts[size_t(part)]->push_back(c); });
@@ -447,7 +454,9 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
       Cur = Owned.get();
       Decoded = FreedAtOnce = Transparent = 0;
     }
-    const Status s = runSlab(slabs[size_t(Pass)], slabs[size_t(Pass) + 1], nthreads, image, total);
+    uint64_t expected = 0;
+    for (int j = slabs[size_t(Pass)]; j < slabs[size_t(Pass) + 1]; ++j) expected += perRow[size_t(j)];
+    const Status s = runSlab(slabs[size_t(Pass)], slabs[size_t(Pass) + 1], expected, nthreads, image, total);
     if (!s) return s;
   }
   if (SegmentImage* seg = Opt.segments) seg->first[npix] = uint32_t(seg->entry.size());
@@ -457,10 +466,11 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
 }
 
 /// Rows [row0, row1) in one pass over the stream: one band per thread.
-Status StreamingRayCaster::runSlab(int row0, int row1, int nthreads, Image& image, RenderCounters& total) {
+Status StreamingRayCaster::runSlab(int row0, int row1, uint64_t expected, int nthreads, Image& image,
+                                   RenderCounters& total) {
   PageArray<Crossing> crossings;
   std::vector<size_t> rowStart;
-  projectBoundary(row0, row1, crossings, rowStart);
+  projectBoundary(row0, row1, expected, crossings, rowStart);
   // One band per thread, each in blocks of rows spread over the slab (about eight per band on
   // large images). A tetrahedron straddling two blocks is admitted by both bands, so blocks
   // are at least 64 rows, and small images are cut in one block per band.

@@ -72,8 +72,9 @@ void TileCaster::setup(const Crossing* crossings, const std::vector<size_t>& row
   const uint32_t npix = uint32_t(Band.rows().size()) * W;
   size_t n = 0;
   for (int j : Band.rows()) n += rowStart[size_t(j - row0) + 1] - rowStart[size_t(j - row0)];
-  Rays.reserve(n);
-  RayNext.reserve(n);
+  // Room for as many again spawned walkers, which is address space until they exist.
+  Rays.reserve(2 * n + 1024);
+  RayNext.reserve(2 * n + 1024);
   auto addRay = [&](const Crossing& c, int8_t dir) {
     SubRay r;
     r.t = r.t0 = c.t;
@@ -623,6 +624,10 @@ void TileCaster::buildRuns() {
     for (uint32_t r = 0; r < Rays.size(); ++r) order[at[bandPixel(Rays[r])]++] = r;
   }
   PixelRuns.assign(npix + 1, 0);
+  size_t most = 0; // a run per front walker and per back one that met nobody
+  for (const SubRay& r : Rays) most += r.dir > 0 || r.mate == kNone ? 1 : 0;
+  RunEntry.reserve(most);
+  RunColour.reserve(most);
   std::vector<std::pair<double, Rgba>> runs;
   auto colour = [&](uint32_t r) { const float* c = Rays[r].acc; return Rgba{c[0], c[1], c[2], c[3]}; };
   for (uint32_t p = 0; p < npix; ++p) {
@@ -669,7 +674,7 @@ void TileCaster::composeRow(int j, Image& image, SegmentImage* out, uint32_t& ne
 }
 
 uint64_t TileCaster::bytes() const {
-  return Rays.capacity() * sizeof(SubRay) + (RayNext.capacity() + PixelStamp.capacity() + PixelRay.capacity()) * 4 +
+  return Rays.bytesUsed() + RayNext.bytesUsed() + PixelStamp.bytesUsed() + PixelRay.bytesUsed() +
          Faces.bytes() + Tets.bytes() +
          TokenFace.capacity() * 4 + (FreeFaces.capacity() + FreeTets.capacity() + Queue.capacity()) * 4;
 }
