@@ -222,8 +222,9 @@ public:
    * ones that cost only their classification (unreachable, or transparent), "forced" were
    * processed at the end without being ready, "transparent" have zero opacity over their scalar
    * range (never kept: rays end on their faces, and RaysSpawned new ones start past them); the
-   * peaks are of tetrahedra, faces and ray ends alive at once and of
-   * the engine's bytes; FirstPartialSeconds is the time until the first ray was finished,
+   * peaks are of tetrahedra, faces and ray ends alive at once and of the engine's bytes (with
+   * several threads: what all bands held at once, a tetrahedron in two bands counted twice,
+   * sampled every 1024 tetrahedra and at least any band's own exact peak); FirstPartialSeconds is the time until the first ray was finished,
    * TotalSeconds the engine's whole time; RaysDropped must be 0.
    */
   vtkGetMacro(TetsDecoded, vtkTypeUInt64);

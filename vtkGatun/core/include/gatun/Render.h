@@ -109,6 +109,8 @@ struct RenderOptions {
 /// "transparent" tetrahedra have zero opacity over their whole scalar range: like unreachable
 /// ones they are never kept; a ray's visible run ends on their faces and a new one starts past
 /// them ("raysSpawned": walkers started on faces shared with a transparent tetrahedron).
+/// Peaks with several bands: what all of them held at once (a tetrahedron in two bands counts
+/// twice), sampled every 1024 tetrahedra, and at least any band's own exact peak.
 struct RenderCounters {
   uint64_t tetsDecoded = 0, tetsTouched = 0, tetsSkipped = 0, tetsFreedAtOnce = 0, tetsForced = 0;
   uint64_t tetsTransparent = 0;

@@ -28,7 +28,7 @@ Status renderStream(TetStream& stream, const StreamReopener& reopen, const Scala
                     RenderCounters* counters);
 
 /// Gives the heap's free pages back to the system (glibc: they would stay in whichever thread's
-/// arena freed them); called between slabs and after every piece, once its stream is freed.
+/// arena freed them); called between slabs and between pieces, once a stream is freed.
 void releaseFreedMemory();
 
 /// Counters of renders that followed one another (slabs, pieces): counts add up, peaks are the
