@@ -45,6 +45,24 @@ TEST(Optics, MeanTransmittanceModerateDepthsToRounding) {
       }
 }
 
+TEST(Optics, OpacityOfAPieceToRounding) {
+  // A piece's opacity is 1 - exp(-L (tau_f + tau_b) / 2): below a depth of 0.02 from a Taylor
+  // polynomial, above from expm1; on both sides of the switch it must be expm1 to rounding,
+  // relative, also for depths near 1e-300 (where 1 - exp would give 0).
+  TransferFunction tf;
+  tf.colorX = {0, 1};
+  tf.colorRGB = {{1, 1, 1}, {1, 1, 1}};
+  tf.opacityX = {0, 1};
+  tf.opacity = {1, 1};
+  tf.unitDistance = 1;
+  const LinearTransferFunction linear(tf);
+  for (double L : {1e-300, 1e-20, 1e-9, 1e-4, 0.0199, 0.019999999, 0.02, 0.020000001, 0.03, 0.5, 3.0}) {
+    const double ref = -std::expm1(-L);
+    const Rgba c = linear.piece(linear.interval(0.5), 0.5, 0.5, L);
+    EXPECT_NEAR(c.a, ref, 4e-16 * ref) << "L=" << L;
+  }
+}
+
 TEST(Optics, HugeDepthsStayFinite) {
   for (double D : {1e3, 1e5, 1e7})
     for (double E : {0.0, 1.0, 1e3, 1e7}) {

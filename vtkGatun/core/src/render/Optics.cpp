@@ -57,6 +57,15 @@ void moments(double b, int K, double* m) {
   }
 }
 
+/// 1 - exp(-x) for x >= 0, to the last digits also for tiny x. Below 0.02 (where the depths of
+/// nearly every piece of a fine mesh lie) a Taylor polynomial: its first neglected term is under
+/// 3e-17 of the result (expm1 there was 4% of a frame at 512^2 on 1.08M tetrahedra).
+double oneMinusExp(double x) {
+  if (!(x < 0.02)) return -std::expm1(-x);
+  constexpr double k3 = 1.0 / 3, k5 = 1.0 / 5, k6 = 1.0 / 6, k7 = 1.0 / 7;
+  return x * (1 - x * 0.5 * (1 - x * k3 * (1 - x * 0.25 * (1 - x * k5 * (1 - x * k6 * (1 - x * k7))))));
+}
+
 } // namespace
 
 double meanTransmittance(double D, double E) {
@@ -162,7 +171,7 @@ Rgba LinearTransferFunction::piece(int k, double sf, double sb, double L) const 
   const double D = L * tauF, E = L * tauB;
   if (D <= 0 && E <= 0) return out;
   const double psi = meanTransmittance(D, E);
-  const double alpha = -std::expm1(-0.5 * (D + E)); // 1 - zeta, exact for tiny depths
+  const double alpha = oneMinusExp(0.5 * (D + E)); // 1 - zeta, exact for tiny depths
   const double zeta = 1.0 - alpha;
   // For optical depths near 1e-16 these differences lose relative digits, but their absolute
   // error stays ~1e-16, far below what any image can show.
