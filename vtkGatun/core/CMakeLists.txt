@@ -36,6 +36,7 @@ add_library(gatun_core STATIC
   src/render/TransferFunction.cpp
   src/render/Optics.cpp
   src/render/TileCaster.cpp
+  src/render/Bands.cpp
   src/render/StreamingRayCaster.cpp
   src/render/PieceRender.cpp
 )
