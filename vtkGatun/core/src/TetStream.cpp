@@ -164,6 +164,7 @@ Status TetStream::Impl::open(const uint8_t* data, size_t size, const StreamConfi
   PointArrayIds = resolved.pointArrays;
   CellArrayIds = resolved.cellArrays;
   RetainTets = cfg.retainTets;
+  VertexOrder = cfg.vertexOrder || cfg.retainTets; // a whole mesh needs its order
   PeelTotal = M.tets - M.rawTets;
   WorkBudget = workBudget(M.tets, M.boundaryFaces);
   if (RetainTets) {
@@ -293,7 +294,7 @@ inline FaceLink linkOf(const FaceOutcome& o) {
 bool TetStream::Impl::finishTet(StreamTet& tet, const uint32_t c[4], const FaceLink links[4], uint32_t across) {
   uint32_t out[4] = {c[0], c[1], c[2], c[3]};
   uint32_t perm = 24;
-  if (Emitted < PeelTotal) {
+  if (Emitted < PeelTotal && VertexOrder) {
     if (M.keepOrder()) {
       perm = Perms.decode(TupleRc);
       if (perm >= 24) {
@@ -458,6 +459,7 @@ Status TetStream::open(const uint8_t* data, size_t size, const StreamOptions& op
   StreamConfig cfg;
   cfg.pointNames = options.pointArrays;
   cfg.cellNames = options.cellArrays;
+  cfg.vertexOrder = options.vertexOrder;
   return P->open(data, size, cfg);
 }
 

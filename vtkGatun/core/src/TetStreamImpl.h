@@ -21,6 +21,7 @@ struct StreamConfig {
   std::vector<int> pointArrays, cellArrays;       // resolved meta indices
   bool retainCellValues = false; // keep every tetrahedron's cell values (full decode)
   bool retainTets = false;       // full decode: keep tuples and original cell ids
+  bool vertexOrder = true;       // decode each tetrahedron's vertex order (StreamOptions)
   bool verifyChecksums = true;
 };
 
@@ -84,7 +85,7 @@ private:
   std::vector<uint8_t> PointSeen, CellSeen; // original ids already produced (order kept)
   uint32_t VertexCount = 0;
   uint64_t PeelTotal = 0, RawDone = 0;
-  bool TailDone = false, RetainTets = false;
+  bool TailDone = false, RetainTets = false, VertexOrder = true;
   uint64_t WorkBudget = 0;
 };
 

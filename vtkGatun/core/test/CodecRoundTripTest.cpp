@@ -184,6 +184,45 @@ TEST(Stream, AdjacencyIsConsistent) {
   EXPECT_LT(s.peakCutBorderFaces(), m.tetCount());
 }
 
+TEST(Stream, WithoutVertexOrderTheSameTetrahedra) {
+  // vertexOrder = false skips the section of the tetrahedra's vertex orders: the same
+  // tetrahedra in the same order, each with the same vertices and, opposite each vertex, the
+  // same face link; only the order of the four may differ. With and without the original order.
+  const Mesh m = latticeMesh(6, 5, 4, false);
+  for (bool keepOrder : {true, false}) {
+    SCOPED_TRACE(keepOrder ? "order kept" : "order not kept");
+    std::vector<uint8_t> bytes = encodeOrDie(m, keepOrder);
+    StreamOptions ordered, any;
+    ordered.pointArrays = any.pointArrays = {"Density"};
+    any.vertexOrder = false;
+    TetStream a, b;
+    ASSERT_TRUE(a.open(bytes.data(), bytes.size(), ordered).isOk());
+    ASSERT_TRUE(b.open(bytes.data(), bytes.size(), any).isOk());
+    StreamTet ta, tb;
+    size_t n = 0, reordered = 0;
+    while (a.next(ta)) {
+      ASSERT_TRUE(b.next(tb));
+      ASSERT_EQ(ta.index, tb.index);
+      bool same = true;
+      for (int k = 0; k < 4; ++k) {
+        const int j = int(std::find(tb.v, tb.v + 4, ta.v[k]) - tb.v);
+        ASSERT_LT(j, 4) << "tetrahedron " << ta.index << " lost a vertex";
+        EXPECT_EQ(tb.face[j].kind, ta.face[k].kind);
+        EXPECT_EQ(tb.face[j].id, ta.face[k].id);
+        EXPECT_EQ(tb.face[j].slot, ta.face[k].slot);
+        EXPECT_EQ(b.pointValue(0, tb.v[j], 0), a.pointValue(0, ta.v[k], 0));
+        same = same && j == k;
+      }
+      reordered += same ? 0 : 1;
+      ++n;
+    }
+    EXPECT_FALSE(b.next(tb));
+    ASSERT_TRUE(a.status().isOk() && b.status().isOk()) << b.status().message();
+    EXPECT_EQ(n, m.tetCount());
+    EXPECT_GT(reordered, 0u); // the option did skip something
+  }
+}
+
 TEST(Stream, SelectedArraysMatchMesh) {
   Mesh m = latticeMesh(5, 5, 5, false);
   addAllArrayKinds(m);

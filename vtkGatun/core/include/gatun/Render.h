@@ -135,7 +135,8 @@ struct Image {
   std::vector<float> rgba;
 };
 
-/// Renders the stream (opened with the arrays the selection refers to). The stream is consumed.
+/// Renders the stream (opened with the arrays the selection refers to; with
+/// StreamOptions::vertexOrder false it decodes less and renders the same). The stream is consumed.
 Status renderStream(TetStream& stream, const ScalarSelection& scalar, const Camera& camera,
                     const TransferFunction& tf, const RenderOptions& options, Image& image,
                     RenderCounters* counters = nullptr);

@@ -42,6 +42,11 @@ struct StreamTet {
 struct StreamOptions {
   /// Point / cell arrays to decode alongside the tetrahedra, by name (empty: none).
   std::vector<std::string> pointArrays, cellArrays;
+  /// Give each tetrahedron's vertices in their original order (or, for files without it, in
+  /// an order of positive volume). false: in any order (the faces' links follow the vertices
+  /// either way), and that section of the file is not decoded at all: for consumers that need
+  /// only the shape, such as the ray caster.
+  bool vertexOrder = true;
 };
 
 /// A streaming decoder. The byte buffer given to open() must outlive the stream.

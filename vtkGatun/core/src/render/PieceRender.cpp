@@ -69,7 +69,9 @@ Status scalarRange(const uint8_t* data, size_t size, const StreamOptions& arrays
   for (uint32_t p : list) {
     if (p >= streams.size()) return {StatusCode::InvalidArgument, "there is no piece " + std::to_string(p)};
     TetStream stream;
-    st = stream.open(streams[p].data, streams[p].size, arrays);
+    StreamOptions values = arrays;
+    values.vertexOrder = false; // the values only
+    st = stream.open(streams[p].data, streams[p].size, values);
     if (!st) return st;
     StreamTet tet;
     while (stream.next(tet)) {
@@ -133,6 +135,9 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
                                  return std::find(options.pieces.begin(), options.pieces.end(), p) == options.pieces.end();
                                }),
                 order.end());
+  // The caster needs the tetrahedra's shape only, not their vertices' original order.
+  StreamOptions shape = arrays;
+  shape.vertexOrder = false;
   FileRenderCounters total;
   total.pieces = uint32_t(order.size());
   image.width = camera.width;
@@ -147,7 +152,7 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
       continue;
     }
     std::unique_ptr<TetStream> stream(new TetStream);
-    st = stream->open(streams[p].data, streams[p].size, arrays);
+    st = stream->open(streams[p].data, streams[p].size, shape);
     RenderOptions ro = options.render;
     bool stopped = false;
     if (options.render.progress) // this piece's share of the whole; a "stop" ends the file too
@@ -164,7 +169,7 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
     }
     const StreamReopener reopen = [&](std::unique_ptr<TetStream>& again) {
       again.reset(new TetStream);
-      return again->open(streams[p].data, streams[p].size, arrays);
+      return again->open(streams[p].data, streams[p].size, shape);
     };
     if (st) st = renderStream(*stream, reopen, scalar, camera, tf, ro, piece, &c);
     stream.reset(); // the decoder's tables, before the next piece's
