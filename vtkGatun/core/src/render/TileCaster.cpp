@@ -433,7 +433,7 @@ Rgba TileCaster::integrate(double s0, double s1, double t0, double t1) const {
 /// colour is kept in float between pieces: its rounding, ~1e-7 per piece, stays far below an
 /// 8-bit level (the pieces themselves are integrated in double).
 void TileCaster::deliver(uint32_t r, int dir, double s0, double s1, double t0, double t1) {
-  const double a = std::max(t0, 0.0), b = std::min(t1, double(X.limit[imagePixel(Rays[r])]));
+  const double a = std::max(t0, 0.0), b = std::min(t1, double(Rays[r].limit));
   if (!(b > a)) return;
   Rgba piece;
   if (a == t0 && b == t1) {
@@ -479,6 +479,7 @@ void TileCaster::addWalker(const SubRay& r) {
   RayNext.push_back(f.rays);
   f.rays = uint32_t(Rays.size());
   Rays.push_back(r); // grows by a quarter: the walkers are the largest thing the engine holds
+  Rays[Rays.size() - 1].limit = X.limit[imagePixel(r)];
 }
 
 void TileCaster::process(uint32_t tid) {

@@ -49,6 +49,7 @@ struct alignas(64) SubRay {
   double t = 0, s = 0;    // position along the ray and scalar there
   double t0 = 0;          // where it started
   float acc[4] = {0, 0, 0, 0}; // premultiplied RGBA: front ones composited over, back ones under
+  float limit = 0;        // its pixel's ray length (CastContext::limit), here to spare a miss per step
   uint16_t i = 0, j = 0;  // its pixel
   int8_t dir = 1;
   bool done = false;
