@@ -63,6 +63,33 @@ TEST(Optics, OpacityOfAPieceToRounding) {
   }
 }
 
+TEST(Optics, IntervalOfAScalar) {
+  // interval(s): 0 at or below the first node (and for NaN), n at or above the last of the n
+  // nodes, else k with node[k - 1] <= s < node[k]; the same for few nodes (counted) and many
+  // (searched), at the nodes themselves and between them.
+  for (int n : {1, 2, 5, 16, 17, 40}) {
+    TransferFunction tf;
+    for (int i = 0; i < n; ++i) {
+      tf.colorX.push_back(i * 0.5);
+      tf.colorRGB.push_back({1, 1, 1});
+    }
+    tf.opacityX = {tf.colorX.front()};
+    tf.opacity = {1};
+    const LinearTransferFunction linear(tf);
+    ASSERT_EQ(linear.nodes().size(), size_t(n));
+    auto expected = [&](double v) {
+      if (!(v > linear.nodes().front())) return 0;
+      int k = 0;
+      while (k < n && linear.nodes()[size_t(k)] <= v) ++k;
+      return k;
+    };
+    for (double v = -1.0; v <= 0.5 * n + 1; v += 0.125) EXPECT_EQ(linear.interval(v), expected(v)) << n << " nodes, s=" << v;
+    EXPECT_EQ(linear.interval(std::nan("")), 0);
+    EXPECT_EQ(linear.interval(0.0), 0);
+    EXPECT_EQ(linear.interval(1e300), n);
+  }
+}
+
 TEST(Optics, HugeDepthsStayFinite) {
   for (double D : {1e3, 1e5, 1e7})
     for (double E : {0.0, 1.0, 1e3, 1e7}) {

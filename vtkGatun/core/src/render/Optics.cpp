@@ -155,6 +155,11 @@ LinearTransferFunction::LinearTransferFunction(const TransferFunction& tf) {
 
 int LinearTransferFunction::interval(double s) const {
   if (Nodes.empty() || !(s > Nodes.front())) return 0; // also NaN: the first node's values
+  if (Nodes.size() <= 16) { // the usual few nodes: counting them has no branch to mispredict
+    int k = 0;
+    for (double x : Nodes) k += s >= x ? 1 : 0;
+    return k;
+  }
   if (s >= Nodes.back()) return int(Nodes.size());
   return int(std::upper_bound(Nodes.begin(), Nodes.end(), s) - Nodes.begin());
 }
