@@ -1022,7 +1022,7 @@ TEST(RenderStream, BandsOfRowsGiveTheImageOfOneThread) {
   m.pointData = AttributeSet{};
   addPointScalar(m, "s", smoothField);
   const std::vector<uint8_t> bytes = encodeMesh(m);
-  const Camera cam = makeCamera({2.4, 1.6, 2.1}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 45, 160, 300);
+  Camera cam = makeCamera({2.4, 1.6, 2.1}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 45, 160, 300);
   const TransferFunction tf = testTransferFunction(0.3);
   auto run = [&](int threads, SegmentImage* seg, RenderCounters& k) {
     TetStream stream;
@@ -1070,6 +1070,15 @@ TEST(RenderStream, BandsOfRowsGiveTheImageOfOneThread) {
     EXPECT_EQ(seg.first.back(), seg.entry.size());
     EXPECT_LE(worst, 1e-6);
   }
+  // More threads than a tiny image has blocks (10 rows in blocks of 2 for 8 threads): no band
+  // is left without rows, and the image is still the one of one thread.
+  cam.width = 12;
+  cam.height = 10;
+  RenderCounters small1, small8;
+  const Image one10 = run(1, nullptr, small1), eight10 = run(8, nullptr, small8);
+  EXPECT_LE(compareImages(eight10, one10).maxAbsAll, 1e-5);
+  EXPECT_EQ(small8.raysDropped, 0u);
+  EXPECT_EQ(small8.pieces, small1.pieces);
 }
 
 TEST(RenderStream, CellScalars) {

@@ -474,9 +474,10 @@ Status StreamingRayCaster::runSlab(int row0, int row1, uint64_t expected, int nt
   // One band per thread, each in blocks of rows spread over the slab (about eight per band on
   // large images). A tetrahedron straddling two blocks is admitted by both bands, so blocks
   // are at least 64 rows, and small images are cut in one block per band.
-  const int nbands = std::max(1, std::min(nthreads, row1 - row0));
-  const int rows = row1 - row0, perBand = (rows + nbands - 1) / nbands;
-  const int block = std::max(rows / (8 * nbands), std::min(64, perBand));
+  const int rows = row1 - row0;
+  int nbands = std::max(1, std::min(nthreads, rows));
+  const int block = std::max(rows / (8 * nbands), std::min(64, (rows + nbands - 1) / nbands));
+  nbands = std::min(nbands, (rows + block - 1) / block); // no band without rows
   Touched.clear();
   if (nbands > 1) Touched = std::vector<std::atomic<uint64_t>>(size_t(Cur->info().tets / 64 + 1));
   const LinearTransferFunction linear(Tf);
