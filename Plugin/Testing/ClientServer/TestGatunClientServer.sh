@@ -84,10 +84,25 @@ timeout 240 "$pvbatch" "$here/../Python/gatun_sample.py" "$plugin" "$gtn" "$refe
 if [ "$ranks" -gt 1 ] && [ "$pieces" -gt 1 ]; then
   [ "$mpiexec" != "-" ] && command -v "$mpiexec" > /dev/null || fail "mpiexec not found (package openmpi-bin)"
   mpi_gatun=$scratch/mpi-pvbatch-gatun.png mpi_pt=$scratch/mpi-pvbatch-projected.png
-  timeout 240 "$mpiexec" --allow-run-as-root --oversubscribe -n "$ranks" "$pvbatch" \
-    "$here/../Python/gatun_sample.py" "$plugin" "$gtn" "$mpi_gatun" "$mpi_pt" --reuse \
-    > "$scratch/mpi-pvbatch.log" 2>&1 ||
-    { cat "$scratch/mpi-pvbatch.log" >&2; fail "mpiexec -n $ranks pvbatch"; }
+  # It takes about 10 s. Once in about ten runs (one CI run of session 4; none of 9 reruns)
+  # the two ranks hung in different MPI collectives inside ParaView's ordered compositing
+  # (rank 0 in vtkPVRenderViewDataDeliveryManager::RedistributeDataForOrderedCompositing,
+  # rank 1 waiting for the next RMI), neither in Gatun code. A hang is retried once, and said
+  # so; any other failure, or a second hang, fails the test.
+  for attempt in 1 2; do
+    rc=0
+    timeout 90 "$mpiexec" --allow-run-as-root --oversubscribe -n "$ranks" "$pvbatch" \
+      "$here/../Python/gatun_sample.py" "$plugin" "$gtn" "$mpi_gatun" "$mpi_pt" --reuse \
+      > "$scratch/mpi-pvbatch.log" 2>&1 || rc=$?
+    [ "$rc" -eq 0 ] && break
+    if [ "$rc" -eq 124 ] && [ "$attempt" -eq 1 ]; then
+      echo "mpiexec -n $ranks pvbatch hung (90 s); its log's end, then once more:" >&2
+      tail -n 20 "$scratch/mpi-pvbatch.log" >&2
+      continue
+    fi
+    cat "$scratch/mpi-pvbatch.log" >&2
+    fail "mpiexec -n $ranks pvbatch (exit $rc, attempt $attempt)"
+  done
   /usr/bin/python3 "$here/compare_sessions.py" "mpiexec -n $ranks pvbatch" \
     "$mpi_gatun" "$reference" "$mpi_pt" "$reference_pt" || fail "mpiexec pvbatch images"
 fi
