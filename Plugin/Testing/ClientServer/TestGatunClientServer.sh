@@ -84,8 +84,8 @@ timeout 240 "$pvbatch" "$here/../Python/gatun_sample.py" "$plugin" "$gtn" "$refe
 if [ "$ranks" -gt 1 ] && [ "$pieces" -gt 1 ]; then
   [ "$mpiexec" != "-" ] && command -v "$mpiexec" > /dev/null || fail "mpiexec not found (package openmpi-bin)"
   mpi_gatun=$scratch/mpi-pvbatch-gatun.png mpi_pt=$scratch/mpi-pvbatch-projected.png
-  # It takes about 10 s. Once in about ten runs (one CI run of session 4; none of 9 reruns)
-  # the two ranks hung in different MPI collectives inside ParaView's ordered compositing
+  # It takes about 10 s. Once in about fourteen runs in session 4 (in a CI run) the two ranks
+  # hung in different MPI collectives inside ParaView's ordered compositing
   # (rank 0 in vtkPVRenderViewDataDeliveryManager::RedistributeDataForOrderedCompositing,
   # rank 1 waiting for the next RMI), neither in Gatun code. A hang is retried once, and said
   # so; any other failure, or a second hang, fails the test.
