@@ -174,7 +174,7 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
     if (st) st = renderStream(*stream, reopen, scalar, camera, tf, ro, piece, &c);
     stream.reset(); // the decoder's tables, before the next piece's
     // Their pages go back to the system only when another piece follows: after the last one
-    // the heap keeps them for the next frame, which would fault them in again (a tenth of a
+    // the heap keeps them for the next frame, which would fault them in again (0.1 s of a 1.4 s
     // frame at 512^2 on 1.08M tetrahedra; the resident set stays flat over frames).
     if (i + 1 < order.size()) releaseFreedMemory();
     if (!st) return info.pieces.empty() ? st : pieceError(p, st);
