@@ -45,6 +45,19 @@ TEST(Optics, MeanTransmittanceModerateDepthsToRounding) {
       }
 }
 
+TEST(Optics, MeanTransmittanceAtTheEdgesOfTheMiddlePolynomial) {
+  // Mean depth g = (D + E) / 2 up to 1/4 and |E - D| / 2 up to 1/8 take a fixed polynomial (its
+  // truncation is worst at the corners of that range); just outside, the recurrence. Both must be
+  // quadrature to rounding on either side of every edge.
+  for (double g : {0.01, 0.1, 0.2499999, 0.25, 0.2500001, 0.3})
+    for (double a : {-0.1250001, -0.125, -0.1249999, -0.06, 0.0, 1e-9, 0.06, 0.1249999, 0.125, 0.1250001}) {
+      const double D = g - a, E = g + a;
+      if (D < 0 || E < 0 || std::max(D, E) < 0.02) continue;
+      const double ref = double(psiBrute(D, E));
+      EXPECT_NEAR(meanTransmittance(D, E), ref, 4e-15 * ref) << "D=" << D << " E=" << E;
+    }
+}
+
 TEST(Optics, OpacityOfAPieceToRounding) {
   // A piece's opacity is 1 - exp(-L (tau_f + tau_b) / 2): below a depth of 0.02 from a Taylor
   // polynomial, above from expm1; on both sides of the switch it must be expm1 to rounding,

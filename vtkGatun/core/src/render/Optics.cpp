@@ -66,6 +66,39 @@ double oneMinusExp(double x) {
   return x * (1 - x * 0.5 * (1 - x * k3 * (1 - x * 0.25 * (1 - x * k5 * (1 - x * k6 * (1 - x * k7))))));
 }
 
+/// S = int_{-1/2}^{1/2} exp(-(g1 v + a v^2)) dv for g1 <= 1/4, |a| <= 1/8, where Psi =
+/// exp(-g0) S (see meanTransmittance). The odd part of exp(-g1 v) integrates to 0, so
+///   S = int exp(-a v^2) cosh(g1 v) dv = sum_(l,m) X^m Y^l / (m! (2l)! (2(m + l) + 1))
+/// with X = -a/4, Y = g1^2/4: a fixed polynomial, with no chain of dependent steps as long as
+/// the recurrence's (|X| <= 1/32 and Y <= 1/64 here: each term left out is under 1.5e-17;
+/// degree kMiddleDegree[l] in X at Y^l).
+constexpr int kMiddleL = 6, kMiddleDegree[kMiddleL] = {7, 6, 5, 3, 2, 0};
+const struct MiddleCoefficients {
+  double c[kMiddleL][8]; // 1 / (m! (2l)! (2(m + l) + 1))
+  MiddleCoefficients() {
+    for (int l = 0; l < kMiddleL; ++l)
+      for (int m = 0; m < 8; ++m) {
+        double d = 2.0 * (m + l) + 1;
+        for (int k = 2; k <= m; ++k) d *= k;
+        for (int k = 2; k <= 2 * l; ++k) d *= k;
+        c[l][m] = 1.0 / d;
+      }
+  }
+} kMiddle;
+
+double middleSeries(double a, double g1) {
+  const double X = -0.25 * a, Y = 0.25 * g1 * g1;
+  double p[kMiddleL];
+  for (int l = 0; l < kMiddleL; ++l) { // Horner in X, the six independent of each other
+    double q = kMiddle.c[l][kMiddleDegree[l]];
+    for (int m = kMiddleDegree[l] - 1; m >= 0; --m) q = q * X + kMiddle.c[l][m];
+    p[l] = q;
+  }
+  double s = p[kMiddleL - 1];
+  for (int l = kMiddleL - 2; l >= 0; --l) s = s * Y + p[l];
+  return s;
+}
+
 } // namespace
 
 double meanTransmittance(double D, double E) {
@@ -83,6 +116,8 @@ double meanTransmittance(double D, double E) {
     const double i4 = D2 * D2 * k5 + D2 * D * a * (2 * k3) + D2 * a2 * (6 * k7) + D * a2 * a * 0.5 + a2 * a2 * k9;
     return 1 - i1 + i2 * 0.5 - i3 * k6 + i4 * k24;
   }
+  const double g1 = 0.5 * (D + E); // the mean depth
+  if (g1 <= 0.25 && std::abs(a) <= 0.125) return std::exp(-(0.5 * D + 0.25 * a)) * middleSeries(a, g1);
   if (std::max(D, E) <= 1.0) {
     // Moderate depths (nearly every piece of a real mesh): about the middle, u = 1/2 + v,
     // D u + a u^2 = g0 + g1 v + a v^2, and exp(-(g1 v + a v^2)) = sum_n c_n v^n with
