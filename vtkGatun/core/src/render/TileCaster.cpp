@@ -39,7 +39,7 @@ TileCaster::TileCaster(const CastContext& ctx, BandRows rows, size_t index)
 // the eye is inside the mesh or the near plane cuts it.
 void TileCaster::setup(const Crossing* crossings, const std::vector<size_t>& rowStart, int row0) {
   const uint32_t nb = uint32_t(X.boundary.size() / 3);
-  for (uint32_t i = 0; i < nb; ++i) newFace(&X.boundary[3 * i], true);
+  for (uint32_t i = 0; i < nb; ++i) newFace(true); // face i is boundary face i
   const uint32_t W = uint32_t(X.view.width);
   const uint32_t npix = uint32_t(Band.rows().size()) * W;
   size_t n = 0;
@@ -85,12 +85,10 @@ void TileCaster::setup(const Crossing* crossings, const std::vector<size_t>& row
 
 // ---- faces and tetrahedra -----------------------------------------------------------------
 
-uint32_t TileCaster::newFace(const uint32_t v[3], bool boundary) {
+uint32_t TileCaster::newFace(bool boundary) {
   const uint32_t id = takeSlot(FreeFaces, Faces);
   LiveFace& f = Faces[id];
   f = LiveFace{};
-  f.v[0] = v[0]; f.v[1] = v[1]; f.v[2] = v[2];
-  std::sort(f.v, f.v + 3);
   f.boundary = boundary;
   C.peakLiveFaces = std::max<uint64_t>(C.peakLiveFaces, ++LiveFaceCount);
   return id;
@@ -133,10 +131,7 @@ uint32_t TileCaster::hookFace(uint32_t tet, int k, const DecodedTet& d) {
     case FaceKind::None: break;
   }
   if (id == kNone) { // a new face (the first side of a pair, or an isolated face of a raw tetrahedron)
-    uint32_t v[3], n = 0;
-    for (int j = 0; j < 4; ++j)
-      if (j != k) v[n++] = st.v[j];
-    id = newFace(v, false);
+    id = newFace(false);
     if (closed) Faces[id].sidesDone = 1;
     Faces[id].transparentSide = (SpawnFaces >> k) & 1;
     if (st.face[k].kind == FaceKind::Later) TokenFace[d.token[k]] = id;

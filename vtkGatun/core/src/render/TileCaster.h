@@ -57,8 +57,9 @@ struct alignas(64) SubRay {
 static_assert(sizeof(SubRay) == 64, "a walker should fill one cache line");
 
 /// A face seen by at least one admitted tetrahedron, alive while some side still needs it.
+/// Known by its slot alone (the stream pairs the sides of interior faces, TokenFace), so it
+/// holds no vertex ids: 24 bytes.
 struct LiveFace {
-  uint32_t v[3];               // sorted vertex ids
   uint32_t tet[2] = {kNone, kNone};
   uint32_t waiting[2] = {kNone, kNone};
   uint32_t rays = kNone;       // head of the attached list
@@ -67,6 +68,7 @@ struct LiveFace {
   bool transparentSide = false; // one side is transparent: walkers end here, or start here
   bool processed() const { return boundary || sidesDone > 0; }
 };
+static_assert(sizeof(LiveFace) == 24, "a live face should stay small: there are many");
 
 struct LiveTet {
   uint64_t index;      // in the stream
@@ -180,7 +182,7 @@ private:
                 int& k, double w[3]) const;
   void freeTet(uint32_t tet);
   void freeFace(uint32_t face);
-  uint32_t newFace(const uint32_t v[3], bool boundary);
+  uint32_t newFace(bool boundary);
   void deliver(uint32_t ray, int dir, double s0, double s1, double t0, double t1);
   Rgba integrate(double s0, double s1, double t0, double t1) const;
   void sample();
