@@ -7,7 +7,9 @@
 #pragma once
 #include "gatun/Render.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <vector>
 
 namespace gatun {
@@ -28,7 +30,10 @@ struct Rgba {
 };
 
 /// Mean transmittance over a piece with optical depths D = L tau_f and E = L tau_b at its ends.
-double meanTransmittance(double D, double E);
+/// The depths of nearly every piece take one of the two polynomials inline here, the others
+/// meanTransmittanceFar().
+inline double meanTransmittance(double D, double E);
+double meanTransmittanceFar(double D, double E);
 
 /// The transfer functions as linear pieces between the union of their nodes: a ray piece then
 /// finds its interval once instead of searching each function at each end and for nodes between.
@@ -39,7 +44,7 @@ public:
   /// node[k - 1] <= s < node[k].
   int interval(double s) const;
   /// Exact piece from sf (front) to sb (back), length L, both scalars in interval k.
-  Rgba piece(int k, double sf, double sb, double L) const;
+  inline Rgba piece(int k, double sf, double sb, double L) const;
   const std::vector<double>& nodes() const { return Nodes; }
 
 private:
@@ -53,11 +58,110 @@ private:
 };
 
 /// Exact piece from s0 (at the front) to s1 (at the back), length L.
-Rgba integrateExact(const LinearTransferFunction& tf, double s0, double s1, double L);
+inline Rgba integrateExact(const LinearTransferFunction& tf, double s0, double s1, double L);
 Rgba integrateExact(const TransferFunction& tf, double s0, double s1, double L);
+/// The same for s0 and s1 in different intervals: split at the nodes between.
+Rgba integrateAcrossNodes(const LinearTransferFunction& tf, double s0, double s1, double L);
 
 /// Unit-distance sampling: samples at ray parameters k * step inside [t0, t1), scalar linear from
 /// s0 at t0 to s1 at t1; each sample has opacity 1 - exp(-tau step) and colour rgb x that.
 Rgba integrateSampled(const TransferFunction& tf, double s0, double s1, double t0, double t1, double step);
+
+
+// ---- inline: what every piece runs ----------------------------------------------------------
+
+/// 1 - exp(-x) for x >= 0, to the last digits also for tiny x. Below 0.02 (where the depths of
+/// nearly every piece of a fine mesh lie) a Taylor polynomial: its first neglected term is under
+/// 3e-17 of the result (expm1 there was 4% of a frame at 512^2 on 1.08M tetrahedra).
+inline double oneMinusExp(double x) {
+  if (!(x < 0.02)) return -std::expm1(-x);
+  constexpr double k3 = 1.0 / 3, k5 = 1.0 / 5, k6 = 1.0 / 6, k7 = 1.0 / 7;
+  return x * (1 - x * 0.5 * (1 - x * k3 * (1 - x * 0.25 * (1 - x * k5 * (1 - x * k6 * (1 - x * k7))))));
+}
+
+/// S = int_{-1/2}^{1/2} exp(-(g1 v + a v^2)) dv for g1 <= 1/4, |a| <= 1/8, where Psi =
+/// exp(-g0) S (see meanTransmittance). The odd part of exp(-g1 v) integrates to 0, so
+///   S = int exp(-a v^2) cosh(g1 v) dv = sum_(l,m) X^m Y^l / (m! (2l)! (2(m + l) + 1))
+/// with X = -a/4, Y = g1^2/4: a fixed polynomial, with no chain of dependent steps as long as
+/// the recurrence's (|X| <= 1/32 and Y <= 1/64 here: each term left out is under 1.5e-17;
+/// degree kMiddleDegree[l] in X at Y^l).
+constexpr int kMiddleL = 6, kMiddleDegree[kMiddleL] = {7, 6, 5, 3, 2, 0};
+struct MiddleCoefficients {
+  double c[kMiddleL][8] = {}; // 1 / (m! (2l)! (2(m + l) + 1))
+  constexpr MiddleCoefficients() {
+    for (int l = 0; l < kMiddleL; ++l)
+      for (int m = 0; m < 8; ++m) {
+        double d = 2.0 * (m + l) + 1;
+        for (int k = 2; k <= m; ++k) d *= k;
+        for (int k = 2; k <= 2 * l; ++k) d *= k;
+        c[l][m] = 1.0 / d;
+      }
+  }
+};
+constexpr MiddleCoefficients kMiddle;
+
+inline double middleSeries(double a, double g1) {
+  const double X = -0.25 * a, Y = 0.25 * g1 * g1;
+  double p[kMiddleL];
+  for (int l = 0; l < kMiddleL; ++l) { // Horner in X, the six independent of each other
+    double q = kMiddle.c[l][kMiddleDegree[l]];
+    for (int m = kMiddleDegree[l] - 1; m >= 0; --m) q = q * X + kMiddle.c[l][m];
+    p[l] = q;
+  }
+  double s = p[kMiddleL - 1];
+  for (int l = kMiddleL - 2; l >= 0; --l) s = s * Y + p[l];
+  return s;
+}
+
+double meanTransmittance(double D, double E) {
+  // Psi = int_0^1 exp(-(D u + a u^2)) du with a = (E - D) / 2.
+  const double a = 0.5 * (E - D);
+  if (std::max(D, E) < 0.02) {
+    // Small depths (most pieces of a fine mesh): Psi = sum_n (-1)^n / n! int_0^1 (D u + a u^2)^n du
+    // to 4th order, error below 3e-11.
+    // Multiplications by the reciprocals: divisions by the constants took most of its time.
+    constexpr double k3 = 1.0 / 3, k5 = 1.0 / 5, k7 = 1.0 / 7, k9 = 1.0 / 9, k6 = 1.0 / 6, k24 = 1.0 / 24;
+    const double D2 = D * D, a2 = a * a;
+    const double i1 = D * 0.5 + a * k3;
+    const double i2 = D2 * k3 + D * a * 0.5 + a2 * k5;
+    const double i3 = D2 * D * 0.25 + D2 * a * (3 * k5) + D * a2 * 0.5 + a2 * a * k7;
+    const double i4 = D2 * D2 * k5 + D2 * D * a * (2 * k3) + D2 * a2 * (6 * k7) + D * a2 * a * 0.5 + a2 * a2 * k9;
+    return 1 - i1 + i2 * 0.5 - i3 * k6 + i4 * k24;
+  }
+  const double g1 = 0.5 * (D + E); // the mean depth
+  if (g1 <= 0.25 && std::abs(a) <= 0.125) return std::exp(-(0.5 * D + 0.25 * a)) * middleSeries(a, g1);
+  return meanTransmittanceFar(D, E);
+}
+
+Rgba LinearTransferFunction::piece(int k, double sf, double sb, double L) const {
+  Rgba out;
+  if (!(L > 0)) return out;
+  const Linear& p = Pieces[size_t(k)];
+  // Offsets into the interval; none on the two unbounded ones, which are constant (and where a
+  // NaN scalar lands: it takes the first node's values, as TransferFunction does).
+  const bool bounded = k > 0 && size_t(k) < Nodes.size();
+  const double df = bounded ? sf - p.x : 0.0, db = bounded ? sb - p.x : 0.0;
+  const double tauF = std::max(0.0, p.tau + p.dTau * df), tauB = std::max(0.0, p.tau + p.dTau * db);
+  const double D = L * tauF, E = L * tauB;
+  if (D <= 0 && E <= 0) return out;
+  const double psi = meanTransmittance(D, E);
+  const double alpha = oneMinusExp(0.5 * (D + E)); // 1 - zeta, exact for tiny depths
+  const double zeta = 1.0 - alpha;
+  // For optical depths near 1e-16 these differences lose relative digits, but their absolute
+  // error stays ~1e-16, far below what any image can show.
+  const double wf = 1.0 - psi, wb = psi - zeta;
+  out.r = (p.rgb[0] + p.dRgb[0] * df) * wf + (p.rgb[0] + p.dRgb[0] * db) * wb;
+  out.g = (p.rgb[1] + p.dRgb[1] * df) * wf + (p.rgb[1] + p.dRgb[1] * db) * wb;
+  out.b = (p.rgb[2] + p.dRgb[2] * df) * wf + (p.rgb[2] + p.dRgb[2] * db) * wb;
+  out.a = alpha;
+  return out;
+}
+
+Rgba integrateExact(const LinearTransferFunction& tf, double s0, double s1, double L) {
+  if (!(L > 0)) return Rgba{};
+  const int k0 = tf.interval(s0), k1 = tf.interval(s1);
+  if (k0 == k1) return tf.piece(k0, s0, s1, L); // no node between: nearly every piece
+  return integrateAcrossNodes(tf, s0, s1, L);
+}
 
 } // namespace gatun
