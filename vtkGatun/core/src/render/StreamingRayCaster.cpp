@@ -113,38 +113,49 @@ void StreamingRayCaster::inParallel(int parts, Work&& work) const {
   for (auto& th : pool) th.join();
 }
 
-/// Boundary crossings per image row: what slabs and bands are cut by.
-std::vector<uint64_t> StreamingRayCaster::crossingsPerRow() const {
+/// Every boundary crossing of every pixel ray of rows [row0, row1), in one part per thread,
+/// in no order; per row, how many. A part stores at most `room` crossings, and counts the rest
+/// (the caller then projects again, slab by slab): the first projection, of the whole image,
+/// needs the counts only when the image takes several slabs, and the crossings of a frame too
+/// large for one pass should not all be held at once.
+StreamingRayCaster::Projection StreamingRayCaster::projectBoundary(int row0, int row1, size_t room) const {
   const uint32_t nb = uint32_t(Cur->boundaryFaces().size() / 3);
   const int nt = std::max(1, std::min(Opt.threads, 8));
-  std::vector<std::vector<uint64_t>> parts(size_t(nt), std::vector<uint64_t>(size_t(Cam.height), 0));
+  Projection out;
+  out.perRow.assign(size_t(Cam.height), 0);
+  std::vector<std::vector<uint64_t>> perRow(size_t(nt), std::vector<uint64_t>(size_t(Cam.height), 0));
+  // Room for about two crossings per pixel (address space: only what a part writes becomes
+  // resident); a part with more grows.
+  const size_t pixels = size_t(row1 - row0) * size_t(Cam.width);
+  for (int part = 0; part < nt; ++part) {
+    out.parts.emplace_back(new PageArray<Crossing>);
+    out.parts.back()->reserve(std::min({room, 2 * pixels / size_t(nt), size_t(1) << 22}) + 1024);
+  }
   const uint32_t W = uint32_t(Cam.width);
+  // Back-projection splits over the threads (read-only on the stream).
   inParallel(nt, [&](int part) {
+    PageArray<Crossing>& mine = *out.parts[size_t(part)];
+    std::vector<uint64_t>& rows = perRow[size_t(part)];
     for (uint32_t i = uint32_t(part); i < nb; i += uint32_t(nt))
-      forEachCrossing(i, 0, Cam.height, [&](const Crossing& c) { ++parts[size_t(part)][c.pixel / W]; });
+      forEachCrossing(i, row0, row1, [&](const Crossing& c) {
+        ++rows[c.pixel / W];
+        if (mine.size() < room) mine.push_back(c);
+      });
   });
-  for (int part = 1; part < nt; ++part)
-    for (size_t j = 0; j < parts[0].size(); ++j) parts[0][j] += parts[size_t(part)][j];
-  return parts[0];
+  uint64_t total = 0;
+  for (const auto& rows : perRow)
+    for (size_t j = 0; j < rows.size(); ++j) out.perRow[j] += rows[j];
+  for (uint64_t n : out.perRow) total += n;
+  out.complete = total <= room;
+  return out;
 }
 
-/// Every boundary crossing of every pixel ray of rows [row0, row1), sorted by pixel, then
-/// along the ray; those of row j from rowStart[j - row0] on.
-void StreamingRayCaster::projectBoundary(int row0, int row1, uint64_t expected, PageArray<Crossing>& crossings,
-                                         std::vector<size_t>& rowStart) const {
-  const uint32_t nb = uint32_t(Cur->boundaryFaces().size() / 3);
-  // Back-projection splits over the threads (read-only on the stream); each part has room for
-  // all the crossings counted before (address space: only what it writes becomes resident).
+/// The parts of a complete projection of rows [row0, row1) sorted by pixel, then along the
+/// ray; those of row j from rowStart[j - row0] on.
+void StreamingRayCaster::sortCrossings(Projection& projection, int row0, int row1, PageArray<Crossing>& crossings,
+                                       std::vector<size_t>& rowStart) const {
   const int nt = std::max(1, std::min(Opt.threads, 8));
-  std::vector<std::unique_ptr<PageArray<Crossing>>> parts;
-  for (int part = 0; part < nt; ++part) {
-    parts.emplace_back(new PageArray<Crossing>);
-    parts.back()->reserve(size_t(expected) + 1024);
-  }
-  inParallel(nt, [&](int part) {
-    for (uint32_t i = uint32_t(part); i < nb; i += uint32_t(nt))
-      forEachCrossing(i, row0, row1, [&](const Crossing& c) { parts[size_t(part)]->push_back(c); });
-  });
+  std::vector<std::unique_ptr<PageArray<Crossing>>>& parts = projection.parts;
   // Bucketed by row into one buffer of the exact size, each part freed once copied (the
   // crossings are the largest thing of the setup, and growing them would double the peak);
   // then every row sorted on its own, the rows split over the threads. One sort of the whole
@@ -433,14 +444,19 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
   const int nthreads = Opt.threads >= 2 ? std::max(1, std::min({Opt.threads, 8, Cam.height})) : 1;
   // Slabs of rows, one pass over the stream each, when the walkers of the whole image would
   // need more than the budget (and the stream can be opened again).
-  const std::vector<uint64_t> perRow = crossingsPerRow();
+  // The boundary is projected once when one pass will do (the crossings kept for it), and
+  // counted only, then projected slab by slab, when the walkers would exceed the budget.
+  const bool budget = Reopen && Opt.maxWalkerBytes > 0;
+  Projection whole = projectBoundary(0, Cam.height, budget ? Opt.maxWalkerBytes / sizeof(SubRay) : npix * 4);
+  const std::vector<uint64_t> perRow = whole.perRow;
   uint64_t crossings = 0;
   for (uint64_t n : perRow) crossings += n;
   Passes = 1;
-  if (Reopen && Opt.maxWalkerBytes > 0)
+  if (budget)
     Passes = int(std::min<uint64_t>(uint64_t(Cam.height),
                                     (crossings * sizeof(SubRay) + Opt.maxWalkerBytes - 1) / Opt.maxWalkerBytes));
   Passes = std::max(1, Passes);
+  if (Passes > 1 || !whole.complete) whole.parts.clear();
   const std::vector<int> slabs = splitRows(perRow, 0, Cam.height, Passes);
   RenderCounters total;
   for (Pass = 0; Pass < Passes && !Cancelled; ++Pass) {
@@ -454,9 +470,11 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
       Cur = Owned.get();
       Decoded = FreedAtOnce = Transparent = 0;
     }
+    const int row0 = slabs[size_t(Pass)], row1 = slabs[size_t(Pass) + 1];
     uint64_t expected = 0;
-    for (int j = slabs[size_t(Pass)]; j < slabs[size_t(Pass) + 1]; ++j) expected += perRow[size_t(j)];
-    const Status s = runSlab(slabs[size_t(Pass)], slabs[size_t(Pass) + 1], expected, nthreads, image, total);
+    for (int j = row0; j < row1; ++j) expected += perRow[size_t(j)];
+    Projection slab = whole.parts.empty() ? projectBoundary(row0, row1, size_t(expected)) : std::move(whole);
+    const Status s = runSlab(row0, row1, slab, nthreads, image, total);
     if (!s) return s;
   }
   if (SegmentImage* seg = Opt.segments) seg->first[npix] = uint32_t(seg->entry.size());
@@ -466,11 +484,11 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
 }
 
 /// Rows [row0, row1) in one pass over the stream: one band per thread.
-Status StreamingRayCaster::runSlab(int row0, int row1, uint64_t expected, int nthreads, Image& image,
+Status StreamingRayCaster::runSlab(int row0, int row1, Projection& projection, int nthreads, Image& image,
                                    RenderCounters& total) {
   PageArray<Crossing> crossings;
   std::vector<size_t> rowStart;
-  projectBoundary(row0, row1, expected, crossings, rowStart);
+  sortCrossings(projection, row0, row1, crossings, rowStart);
   // One band per thread, each in blocks of rows spread over the slab (about eight per band on
   // large images). A tetrahedron straddling two blocks is admitted by both bands, so blocks
   // are at least 64 rows, and small images are cut in one block per band.

@@ -47,11 +47,16 @@ private:
   // setup
   template <typename Visit> void forEachCrossing(uint32_t face, int row0, int row1, Visit&& visit) const;
   template <typename Work> void inParallel(int parts, Work&& work) const;
-  std::vector<uint64_t> crossingsPerRow() const;
-  void projectBoundary(int row0, int row1, uint64_t expected, PageArray<Crossing>& crossings,
-                       std::vector<size_t>& rowStart) const;
+  struct Projection {
+    std::vector<std::unique_ptr<PageArray<Crossing>>> parts; // one per thread
+    std::vector<uint64_t> perRow;                            // crossings per image row
+    bool complete = false;                                   // every crossing is in the parts
+  };
+  Projection projectBoundary(int row0, int row1, size_t room) const;
+  void sortCrossings(Projection& projection, int row0, int row1, PageArray<Crossing>& crossings,
+                     std::vector<size_t>& rowStart) const;
   static std::vector<int> splitRows(const std::vector<uint64_t>& perRow, int row0, int row1, int parts);
-  Status runSlab(int row0, int row1, uint64_t expected, int nthreads, Image& image, RenderCounters& total);
+  Status runSlab(int row0, int row1, Projection& projection, int nthreads, Image& image, RenderCounters& total);
 
   // decoding side, per tetrahedron
   void fill(DecodedTet& d);
