@@ -745,7 +745,6 @@ struct CheckOptions {
   double sampleStep = 0;      // Sampled step in world units (0: 1/512)
   double exactMax = kLevel, exactRms = 0.25 * kLevel;
   double relative = 0;        // > 0: also require max error <= relative x max |reference|
-  bool eyeOnMeshEdge = false; // perspective eye exactly on an edge of the mesh (known defect)
 };
 
 // Renders one view with the oracle and both integrators; prints and checks the figures.
@@ -777,10 +776,7 @@ void checkView(const Case& c, const std::string& view, const Camera& cam, const 
     // Counters.
     EXPECT_EQ(k.tetsDecoded, c.mesh.tetCount());
     EXPECT_EQ(k.tetsTouched + k.tetsSkipped, k.tetsDecoded);
-    // Known defect (see the closing note of the renderer issue): with a perspective eye exactly on
-    // an edge of the mesh, walkers behind the near plane can be dropped; the walkers from the
-    // other ends then finish the runs alone, so the image stays exact (checked above).
-    if (!opt.eyeOnMeshEdge) EXPECT_EQ(k.raysDropped, 0u) << "every walker must be continued to its end";
+    EXPECT_EQ(k.raysDropped, 0u) << "every walker must be continued to its end";
     if (c.mesh.tetCount() > 500) {
       EXPECT_LT(k.peakLiveTets, k.tetsDecoded) << "tetrahedra are not freed early";
     }
@@ -894,13 +890,31 @@ TEST(RenderStream, LargeOffsets) {
   }
 }
 
+TEST(RenderStream, EyeOnAVertexAnEdgeOrAFace) {
+  // A perspective eye exactly on a mesh element sees the faces through it edge-on from every
+  // ray, and the order of the tetrahedra around it is undefined from there (walkers were
+  // dropped, the image stayed exact): the caster displaces the eye by ~1e-8 of the view. The
+  // n = 8 box has vertices, edges and faces on every multiple of 1/8 (faces: the planes x, y or
+  // z = k/8, each square cut in two triangles).
+  const Case box = prepare("box s=x n=8", boxSx(8));
+  const std::pair<const char*, std::array<double, 3>> eyes[] = {
+      {"eye on a vertex", {0.5, 0.5, 0.625}},
+      {"eye on an edge", {0.5, 0.5, 0.7}},         // on the lattice line x = y = 1/2
+      {"eye on a face", {0.5, 0.5625, 0.7109375}}, // in the plane x = 1/2, off the squares' diagonals
+  };
+  for (const auto& e : eyes) {
+    checkView(box, std::string(e.first) + ", oblique", makeCamera(e.second, {1.4, 0.85, 0.25}, {0, 0, 1}, false, 60, 48, 48), kTf);
+    checkView(box, std::string(e.first) + ", along -z", makeCamera(e.second, {e.second[0], e.second[1], 0}, {0, 1, 0}, false, 60, 47, 47),
+              kTf);
+    checkView(box, std::string(e.first) + ", along +x", makeCamera(e.second, {2, e.second[1], e.second[2]}, {0, 0, 1}, false, 60, 47, 47),
+              kTf);
+  }
+}
+
 TEST(RenderStream, CameraInsideAndNearPlaneCut) {
   const Case box = prepare("box s=x n=8", boxSx(8));
   checkView(box, "perspective 60 inside", makeCamera({0.4, 0.55, 0.45}, {1.4, 0.85, 0.25}, {0, 0, 1}, false, 60, 64, 64), kTf);
-  CheckOptions onEdge;
-  onEdge.eyeOnMeshEdge = true; // x = y = 0.5 is a lattice edge line of the n = 8 box
-  checkView(box, "perspective 60 inside along -z", makeCamera({0.5, 0.5, 0.7}, {0.5, 0.5, 0}, {0, 1, 0}, false, 60, 63, 63), kTf,
-            onEdge);
+  checkView(box, "perspective 60 inside along -z", makeCamera({0.5, 0.5, 0.7}, {0.5, 0.5, 0}, {0, 1, 0}, false, 60, 63, 63), kTf);
   checkView(box, "parallel, near plane cuts at x=0.3",
             makeCamera({-1, 0.5, 0.5}, {0, 0.5, 0.5}, {0, 0, 1}, true, 0.6, 64, 64, 1.3, 10), kTf);
   checkView(box, "perspective 50, near plane cuts",
