@@ -13,6 +13,8 @@
 // exactly one of the faces around it (watertight), and the weights of its hit point on face
 // (i, j, k), side(j, k) : side(k, i) : side(i, j), are 3D barycentrics (perspective-correct).
 // (The frame is left-handed, which flips every side's sign alike; only sign agreement matters.)
+// A perspective eye is first displaced by ~1e-8 of the view (Camera.cpp, displacedEye), so that
+// it never lies exactly on a mesh vertex, edge or face.
 #pragma once
 #include "VectorMath.h"
 #include "gatun/Render.h"
