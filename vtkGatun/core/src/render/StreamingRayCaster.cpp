@@ -113,11 +113,15 @@ void StreamingRayCaster::inParallel(int parts, Work&& work) const {
   for (auto& th : pool) th.join();
 }
 
+/// No cap on the crossings a projection stores.
+constexpr size_t kNoCap = ~size_t(0);
+
 /// Every boundary crossing of every pixel ray of rows [row0, row1), in one part per thread,
-/// in no order; per row, how many. A part stores at most `room` crossings, and counts the rest
-/// (the caller then projects again, slab by slab): the first projection, of the whole image,
-/// needs the counts only when the image takes several slabs, and the crossings of a frame too
-/// large for one pass should not all be held at once.
+/// in no order; per row, how many. The parts store about `room` crossings in all (each its
+/// share), and count the rest; the projection is complete when none had to: the first
+/// projection, of the whole image, needs the counts only when the image takes several slabs,
+/// and the crossings of a frame too large for one pass should not all be held at once (the
+/// caller then projects again, slab by slab, with no cap).
 StreamingRayCaster::Projection StreamingRayCaster::projectBoundary(int row0, int row1, size_t room) const {
   const uint32_t nb = uint32_t(Cur->boundaryFaces().size() / 3);
   const int nt = std::max(1, std::min(Opt.threads, 8));
@@ -127,10 +131,14 @@ StreamingRayCaster::Projection StreamingRayCaster::projectBoundary(int row0, int
   // Room for about two crossings per pixel (address space: only what a part writes becomes
   // resident); a part with more grows.
   const size_t pixels = size_t(row1 - row0) * size_t(Cam.width);
+  // A part's share of the room, with slack: the parts take every nt-th face, so their counts
+  // differ little; where one overflows, the caller projects again (slower, still right).
+  const size_t share = room == kNoCap ? kNoCap : room / size_t(nt) + room / (8 * size_t(nt));
   for (int part = 0; part < nt; ++part) {
     out.parts.emplace_back(new PageArray<Crossing>);
-    out.parts.back()->reserve(std::min({room, 2 * pixels / size_t(nt), size_t(1) << 22}) + 1024);
+    out.parts.back()->reserve(std::min({share, 2 * pixels / size_t(nt), size_t(1) << 22}) + 1024);
   }
+  std::vector<char> overflow(size_t(nt), 0);
   const uint32_t W = uint32_t(Cam.width);
   // Back-projection splits over the threads (read-only on the stream).
   inParallel(nt, [&](int part) {
@@ -139,14 +147,13 @@ StreamingRayCaster::Projection StreamingRayCaster::projectBoundary(int row0, int
     for (uint32_t i = uint32_t(part); i < nb; i += uint32_t(nt))
       forEachCrossing(i, row0, row1, [&](const Crossing& c) {
         ++rows[c.pixel / W];
-        if (mine.size() < room) mine.push_back(c);
+        if (mine.size() < share) mine.push_back(c);
+        else overflow[size_t(part)] = 1;
       });
   });
-  uint64_t total = 0;
   for (const auto& rows : perRow)
     for (size_t j = 0; j < rows.size(); ++j) out.perRow[j] += rows[j];
-  for (uint64_t n : out.perRow) total += n;
-  out.complete = total <= room;
+  out.complete = std::find(overflow.begin(), overflow.end(), 1) == overflow.end();
   return out;
 }
 
@@ -456,7 +463,7 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
     Passes = int(std::min<uint64_t>(uint64_t(Cam.height),
                                     (crossings * sizeof(SubRay) + Opt.maxWalkerBytes - 1) / Opt.maxWalkerBytes));
   Passes = std::max(1, Passes);
-  if (Passes > 1 || !whole.complete) whole.parts.clear();
+  if (Passes > 1 || !whole.complete) whole.parts.clear(); // (their pages go back at once)
   const std::vector<int> slabs = splitRows(perRow, 0, Cam.height, Passes);
   RenderCounters total;
   for (Pass = 0; Pass < Passes && !Cancelled; ++Pass) {
@@ -473,7 +480,7 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
     const int row0 = slabs[size_t(Pass)], row1 = slabs[size_t(Pass) + 1];
     uint64_t expected = 0;
     for (int j = row0; j < row1; ++j) expected += perRow[size_t(j)];
-    Projection slab = whole.parts.empty() ? projectBoundary(row0, row1, size_t(expected)) : std::move(whole);
+    Projection slab = whole.parts.empty() ? projectBoundary(row0, row1, kNoCap) : std::move(whole);
     const Status s = runSlab(row0, row1, slab, nthreads, image, total);
     if (!s) return s;
   }
