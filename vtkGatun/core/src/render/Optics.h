@@ -67,8 +67,9 @@ Rgba integrateAcrossNodes(const LinearTransferFunction& tf, double s0, double s1
 /// s0 at t0 to s1 at t1; each sample has opacity 1 - exp(-tau step) and colour rgb x that.
 Rgba integrateSampled(const TransferFunction& tf, double s0, double s1, double t0, double t1, double step);
 
-
 // ---- inline: what every piece runs ----------------------------------------------------------
+
+namespace detail {
 
 /// 1 - exp(-x) for x >= 0, to the last digits also for tiny x. Below 0.02 (where the depths of
 /// nearly every piece of a fine mesh lie) a Taylor polynomial: its first neglected term is under
@@ -113,6 +114,8 @@ inline double middleSeries(double a, double g1) {
   return s;
 }
 
+} // namespace detail
+
 double meanTransmittance(double D, double E) {
   // Psi = int_0^1 exp(-(D u + a u^2)) du with a = (E - D) / 2.
   const double a = 0.5 * (E - D);
@@ -129,7 +132,7 @@ double meanTransmittance(double D, double E) {
     return 1 - i1 + i2 * 0.5 - i3 * k6 + i4 * k24;
   }
   const double g1 = 0.5 * (D + E); // the mean depth
-  if (g1 <= 0.25 && std::abs(a) <= 0.125) return std::exp(-(0.5 * D + 0.25 * a)) * middleSeries(a, g1);
+  if (g1 <= 0.25 && std::abs(a) <= 0.125) return std::exp(-(0.5 * D + 0.25 * a)) * detail::middleSeries(a, g1);
   return meanTransmittanceFar(D, E);
 }
 
@@ -145,7 +148,7 @@ Rgba LinearTransferFunction::piece(int k, double sf, double sb, double L) const 
   const double D = L * tauF, E = L * tauB;
   if (D <= 0 && E <= 0) return out;
   const double psi = meanTransmittance(D, E);
-  const double alpha = oneMinusExp(0.5 * (D + E)); // 1 - zeta, exact for tiny depths
+  const double alpha = detail::oneMinusExp(0.5 * (D + E)); // 1 - zeta, exact for tiny depths
   const double zeta = 1.0 - alpha;
   // For optical depths near 1e-16 these differences lose relative digits, but their absolute
   // error stays ~1e-16, far below what any image can show.
