@@ -4,7 +4,8 @@
 //   gatun_render_benchmark [--combustor DIR] [--mesh NAME]... [--sizes 128,256,512,1024]
 //                          [--configs vtk,mapper,stream] [--samples N] [--temp DIR]
 //                          [--vtk-limit SECONDS] [--repeat N] [--chart OUT.png] [--chart-mesh NAME]
-//                          [--chart-size N] [--quick] [--check] [--save-images PREFIX]
+//                          [--chart-size N] [--rounds N] [--rounds-size N] [--quick] [--check]
+//                          [--save-images PREFIX]
 //
 // Meshes: the NASA combustor (215,040 tetrahedra; default directory set at configure time) and
 // curv_large_f32 (1,080,000 tetrahedra, generated). --quick: curv_small_f32 at 128^2 only (the
@@ -28,6 +29,8 @@
 // against the float64 reference renderer (vtkGatun/core/test/ReferenceRenderer.h) rounded to 8
 // bits, on a fixed lattice of about N sample pixels, counted over those the mesh covers.
 // --chart: time versus error of the integrators on one mesh and size, as a PNG (log-log).
+// --rounds N: after the tables, N rounds of (i) then (iii) per mesh at --rounds-size (512), and
+// the median ratio of their steady frames (the machine's speed drifts between table rows).
 // Nothing here asserts anything about speed: the targets are printed beside the figures.
 #include "ChildProcess.h"
 #include "GatunTestUtilities.h"
@@ -882,6 +885,7 @@ struct Settings
   std::vector<int> Sizes = { 128, 256, 512, 1024 };
   std::vector<std::string> Configs = { "vtk", "mapper", "stream" };
   int Samples = 2500, ChartSize = 256, Repeat = 3;
+  int Rounds = 0, RoundsSize = 512; // --rounds: alternating (i) / (iii) at one size
   double VtkLimit = 60; // seconds per VTK frame beyond which larger sizes are skipped
   bool Check = false;   // the smoke run: fail on insane figures
   std::string Save;     // prefix for PNGs of every configuration's first frame (debugging)
@@ -1267,6 +1271,45 @@ int SanityProblems(const Subject& s, const std::vector<Row>& rows, std::map<int,
 }
 
 // ------------------------------------------------------------------ main
+/// --rounds: (i) then (iii) in turn, each in its own child, `Rounds` times at one size, and the
+/// median of the rounds' ratios. The machine's speed drifts over minutes (a virtual machine):
+/// one table's ratio can be off by a third, while a round's two figures are seconds apart.
+void PrintRounds(const Settings& set, const Subject& s)
+{
+  Job job = ViewOf(s, set.RoundsSize);
+  job.Repeat = set.Repeat;
+  job.Samples = SampleFile(set, SamplePixels(set.RoundsSize, set.Samples));
+  std::cout << "\n" << s.Name << ", " << set.RoundsSize << "^2: " << set.Rounds
+            << " rounds of (i) then (iii), steady frame (best of " << set.Repeat << ") each\n"
+            << "round   (i) VTK s  (iii) ours s   ratio\n";
+  std::cout << std::right;
+  std::vector<double> ratios;
+  for (int r = 1; r <= set.Rounds; ++r)
+  {
+    job.Mode = "vtk";
+    const Result v = Spawn(job);
+    job.Mode = "stream";
+    const Result o = Spawn(job);
+    if (!v.Ok || !o.Ok)
+    {
+      std::cout << std::setw(5) << r << "   failed: " << (v.Ok ? o.Error : v.Error) << "\n";
+      continue;
+    }
+    const double a = v.Num("second"), b = o.Num("second");
+    ratios.push_back(b > 0 ? a / b : 0);
+    std::cout << std::setw(5) << r << std::setw(12) << Fmt(a, 3) << std::setw(14) << Fmt(b, 3)
+              << std::setw(9) << Fmt(ratios.back(), 2) << "x\n";
+  }
+  if (ratios.empty())
+    return;
+  std::sort(ratios.begin(), ratios.end());
+  const size_t n = ratios.size();
+  const double median = n % 2 ? ratios[n / 2] : 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]);
+  std::cout << "steady frame, (i) / (iii): median " << Fmt(median, 2) << "x of " << n
+            << " rounds (" << Fmt(ratios.front(), 2) << "x to " << Fmt(ratios.back(), 2)
+            << "x); the issue's target, at 512^2 on 1M tetrahedra: >= 2x\n";
+}
+
 bool ParseArgs(int argc, char* argv[], Settings& set, bool& quick)
 {
   auto list = [](const std::string& v)
@@ -1310,6 +1353,10 @@ bool ParseArgs(int argc, char* argv[], Settings& set, bool& quick)
       set.ChartMesh = argv[++i];
     else if (a == "--chart-size" && more)
       set.ChartSize = std::atoi(argv[++i]);
+    else if (a == "--rounds" && more)
+      set.Rounds = std::max(0, std::atoi(argv[++i]));
+    else if (a == "--rounds-size" && more)
+      set.RoundsSize = std::atoi(argv[++i]);
     else if (a == "--quick")
       quick = true;
     else if (a == "--save-images" && more)
@@ -1369,7 +1416,8 @@ int main(int argc, char* argv[])
     std::cerr
       << "usage: gatun_render_benchmark [--combustor DIR] [--mesh NAME]... [--sizes "
          "128,256,512,1024] [--configs vtk,mapper,stream] [--samples N] [--temp DIR] "
-         "[--vtk-limit S] [--chart OUT.png] [--chart-mesh NAME] [--chart-size N] [--quick]\n";
+         "[--vtk-limit S] [--chart OUT.png] [--chart-mesh NAME] [--chart-size N] [--rounds N] "
+         "[--rounds-size N] [--quick]\n";
     return 2;
   }
   if (quick)
@@ -1428,6 +1476,11 @@ int main(int argc, char* argv[])
                "classification; zero opacity over their scalar range, never kept; summed over "
                "the passes when the image is rendered in slabs, so above 100% there); vs (i): (i)'s time / ours, (i)'s first frame / our first partial, "
                "our peak / (i)'s peak.\n";
+  if (set.Rounds > 0)
+  {
+    for (auto& r : results)
+      PrintRounds(set, *r.first);
+  }
   if (!set.Chart.empty())
   {
     for (auto& r : results)

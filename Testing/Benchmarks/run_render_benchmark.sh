@@ -3,7 +3,8 @@
 #
 #   Testing/Benchmarks/run_render_benchmark.sh BUILD_DIR [OUT_DIR] [-- more options]
 #
-# (more options: passed to gatun_render_benchmark, e.g. -- --sizes 128,512 --repeat 1)
+# (more options: passed to gatun_render_benchmark, e.g. -- --sizes 128,512 --repeat 1; by
+# default it also runs 5 alternating rounds of (i) and (iii) at 512^2, --rounds 5)
 #
 # Builds nothing: BUILD_DIR must hold bin/gatun_render_benchmark (cmake --build BUILD_DIR
 # --target gatun_render_benchmark). Writes OUT_DIR/render_benchmark.txt (the tables, as printed)
@@ -33,6 +34,6 @@ mkdir -p "$out"
 load=$(cut -d' ' -f1-3 /proc/loadavg)
 echo "machine: $(nproc) cores, $(uname -srm), load average $load" | tee "$out/render_benchmark.txt"
 xvfb-run -a -s "-screen 0 1280x1024x24" "$exe" --temp "$out" \
-  --chart "$out/render_speed_vs_error.png" --chart-mesh combustor --chart-size 512 "$@" \
+  --chart "$out/render_speed_vs_error.png" --chart-mesh combustor --chart-size 512 --rounds 5 "$@" \
   2>&1 | tee -a "$out/render_benchmark.txt"
 echo "tables: $out/render_benchmark.txt; chart: $out/render_speed_vs_error.png"
