@@ -909,6 +909,24 @@ TEST(RenderStream, EyeOnAVertexAnEdgeOrAFace) {
     checkView(box, std::string(e.first) + ", along +x", makeCamera(e.second, {2, e.second[1], e.second[2]}, {0, 0, 1}, false, 60, 47, 47),
               kTf);
   }
+  // And on the vertex of the slivers, needles, flat and inverted tetrahedra nearest the middle
+  // of their box: an irregular mesh, where a vertex is shared by every kind of bad cell.
+  const Case bad = prepare("slivers, needles, flat, inverted", badTetBox());
+  const DataArray& pts = bad.mesh.points;
+  ASSERT_EQ(pts.components, 3u);
+  auto coordinate = [&](uint64_t i, int k) {
+    return pts.type == ScalarType::Float64 ? pts.data<double>()[3 * i + uint64_t(k)] : double(pts.data<float>()[3 * i + uint64_t(k)]);
+  };
+  std::array<double, 3> vertex{0, 0, 0};
+  double best = 1e300;
+  for (uint64_t i = 0; i < pts.tupleCount(); ++i) {
+    const double d = std::hypot(coordinate(i, 0) - 0.5, coordinate(i, 1) - 0.5, coordinate(i, 2) - 0.5);
+    if (d < best) {
+      best = d;
+      vertex = {coordinate(i, 0), coordinate(i, 1), coordinate(i, 2)};
+    }
+  }
+  checkView(bad, "eye on the vertex nearest the middle", makeCamera(vertex, {0.9, 0.1, 0.3}, {0, 0, 1}, false, 60, 48, 48), kTf);
 }
 
 TEST(RenderStream, CameraInsideAndNearPlaneCut) {
