@@ -13,20 +13,21 @@
 
 namespace {
 
-/// Bounds of float32 / float64 points (false for other types, or no finite point).
+/// Bounds of float32 / float64 points, per axis over its finite coordinates (false for other
+/// types, or when an axis has none: it keeps what lo and hi held).
 bool finiteBounds(const gatun::Mesh& m, double lo[3], double hi[3]) {
   const bool f32 = m.points.type == gatun::ScalarType::Float32, f64 = m.points.type == gatun::ScalarType::Float64;
   if ((!f32 && !f64) || m.points.components != 3) return false;
-  bool any = false;
+  bool seen[3] = {false, false, false}; // per axis: a finite coordinate
   for (uint64_t p = 0; p < m.pointCount(); ++p)
     for (int k = 0; k < 3; ++k) {
       const double v = f32 ? double(m.points.data<float>()[3 * p + k]) : m.points.data<double>()[3 * p + k];
       if (!std::isfinite(v)) continue;
-      lo[k] = any ? std::min(lo[k], v) : v;
-      hi[k] = any ? std::max(hi[k], v) : v;
-      any = any || k == 2;
+      lo[k] = seen[k] ? std::min(lo[k], v) : v;
+      hi[k] = seen[k] ? std::max(hi[k], v) : v;
+      seen[k] = true;
     }
-  return any;
+  return seen[0] && seen[1] && seen[2];
 }
 
 /// The decoded mesh, re-encoded (a valid file) with one made-up point scalar, rendered small in

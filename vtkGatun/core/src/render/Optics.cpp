@@ -142,9 +142,7 @@ int LinearTransferFunction::interval(double s) const {
   return int(std::upper_bound(Nodes.begin(), Nodes.end(), s) - Nodes.begin());
 }
 
-Rgba integrateAcrossNodes(const LinearTransferFunction& tf, double s0, double s1, double L) {
-  if (!(L > 0)) return Rgba{};
-  const int k0 = tf.interval(s0), k1 = tf.interval(s1);
+Rgba integrateAcrossNodes(const LinearTransferFunction& tf, double s0, double s1, double L, int k0, int k1) {
   // Split at the nodes strictly between s0 and s1, from s0 towards s1; each part lies in one
   // interval, found from its middle.
   const std::vector<double>& x = tf.nodes();

@@ -60,8 +60,8 @@ private:
 /// Exact piece from s0 (at the front) to s1 (at the back), length L.
 inline Rgba integrateExact(const LinearTransferFunction& tf, double s0, double s1, double L);
 Rgba integrateExact(const TransferFunction& tf, double s0, double s1, double L);
-/// The same for s0 and s1 in different intervals: split at the nodes between.
-Rgba integrateAcrossNodes(const LinearTransferFunction& tf, double s0, double s1, double L);
+/// The same for L > 0 and s0, s1 in different intervals k0, k1: split at the nodes between.
+Rgba integrateAcrossNodes(const LinearTransferFunction& tf, double s0, double s1, double L, int k0, int k1);
 
 /// Unit-distance sampling: samples at ray parameters k * step inside [t0, t1), scalar linear from
 /// s0 at t0 to s1 at t1; each sample has opacity 1 - exp(-tau step) and colour rgb x that.
@@ -164,7 +164,7 @@ Rgba integrateExact(const LinearTransferFunction& tf, double s0, double s1, doub
   if (!(L > 0)) return Rgba{};
   const int k0 = tf.interval(s0), k1 = tf.interval(s1);
   if (k0 == k1) return tf.piece(k0, s0, s1, L); // no node between: nearly every piece
-  return integrateAcrossNodes(tf, s0, s1, L);
+  return integrateAcrossNodes(tf, s0, s1, L, k0, k1);
 }
 
 } // namespace gatun

@@ -455,7 +455,7 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
   // counted only, then projected slab by slab, when the walkers would exceed the budget.
   const bool budget = Reopen && Opt.maxWalkerBytes > 0;
   Projection whole = projectBoundary(0, Cam.height, budget ? Opt.maxWalkerBytes / sizeof(SubRay) : npix * 4);
-  const std::vector<uint64_t> perRow = whole.perRow;
+  const std::vector<uint64_t> perRow = std::move(whole.perRow); // (the crossings only go on)
   uint64_t crossings = 0;
   for (uint64_t n : perRow) crossings += n;
   Passes = 1;
@@ -478,8 +478,6 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
       Decoded = FreedAtOnce = Transparent = 0;
     }
     const int row0 = slabs[size_t(Pass)], row1 = slabs[size_t(Pass) + 1];
-    uint64_t expected = 0;
-    for (int j = row0; j < row1; ++j) expected += perRow[size_t(j)];
     Projection slab = whole.parts.empty() ? projectBoundary(row0, row1, kNoCap) : std::move(whole);
     const Status s = runSlab(row0, row1, slab, nthreads, image, total);
     if (!s) return s;
