@@ -1,5 +1,7 @@
 #include "StreamingRayCaster.h"
 
+#include "TetTopology.h"
+
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -16,8 +18,7 @@ namespace gatun {
 
 namespace {
 
-// Faces of tetrahedron (0,1,2,3) with the orientation induced by its vertex order: face k omits k.
-const int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+using tet::kFace;
 
 /// Radix-3 classification table: index sum_k 3^k (sign_k + 1) of the projected-area signs of the
 /// four faces -> the faces in each group. The groups are the two "sides" of the projection (the
@@ -242,14 +243,15 @@ bool StreamingRayCaster::reachesNoPixel(const uint32_t v[4], const double (*c)[3
   int i0, i1, j0, j1;
   if (!View.pixelsOf(box, true, kBoxMargin, 0, Cam.height, i0, i1, j0, j1)) return true;
   if ((i1 - i0 + 1) * (j1 - j0 + 1) > 8) return false;
+  // The walkers' own predicate (TileCaster::exitFace): a ray it says crosses a face is never
+  // turned away here.
+  EdgeLine e[6];
+  uint8_t flip;
+  tet::edgeLines(View, v, c, e, flip);
+  double sd[12];
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i)
-      for (int k = 0; k < 4; ++k) {
-        const uint32_t id[3] = {v[kFace[k][0]], v[kFace[k][1]], v[kFace[k][2]]};
-        const double* q[3] = {c[kFace[k][0]], c[kFace[k][1]], c[kFace[k][2]]};
-        double w[3];
-        if (crossTriangle(View, View.X(i), View.Y(j), id, q, w)) return false;
-      }
+      if (tet::kCrossing.mask[tet::edgeSides(e, flip, View.X(i), View.Y(j), sd)]) return false;
   return true;
 }
 

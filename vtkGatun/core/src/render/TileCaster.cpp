@@ -1,5 +1,7 @@
 #include "TileCaster.h"
 
+#include "TetTopology.h"
+
 #include <algorithm>
 #include <cstring>
 
@@ -7,10 +9,7 @@ namespace gatun {
 
 namespace {
 
-// Faces of tetrahedron (0,1,2,3) with the orientation induced by its vertex order: face k omits k.
-const int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-// The six edges, in the order of EdgeLine arrays.
-const int kEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+using tet::kFace;
 
 // TokenFace entry of an interior face whose first side no ray of the band crosses: that side is
 // already done, and no face is kept for it.
@@ -193,7 +192,7 @@ void TileCaster::closeSides(const DecodedTet& d, bool transparent) {
 /// Walkers on face k of tetrahedron `into`, entering it, one per pixel ray of the band that
 /// crosses the face: the runs that start next to a transparent tetrahedron.
 void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
-  const LiveTet& t = Tets[into];
+  const TetShape& t = Shapes[into];
   const int* fv = kFace[k];
   const uint32_t ids[3] = {t.v[fv[0]], t.v[fv[1]], t.v[fv[2]]};
   const double* c[3] = {t.c[fv[0]], t.c[fv[1]], t.c[fv[2]]};
@@ -234,15 +233,17 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
 uint32_t TileCaster::admit(const DecodedTet& dt) {
   const StreamTet& st = dt.st;
   const uint32_t id = takeSlot(FreeTets, Tets);
+  if (Shapes.size() < Tets.size()) Shapes.emplace_back();
   C.peakLiveTets = std::max<uint64_t>(C.peakLiveTets, ++LiveTetCount);
   LiveTet& t = Tets[id];
   t = LiveTet{};
-  t.index = st.index;
   t.alive = true;
+  TetShape& g = Shapes[id];
+  g.index = st.index;
   for (int k = 0; k < 4; ++k) {
-    t.v[k] = st.v[k];
-    std::memcpy(t.c[k], dt.c[k], sizeof(t.c[k]));
-    t.s[k] = dt.s[k];
+    g.v[k] = st.v[k];
+    std::memcpy(g.c[k], dt.c[k], sizeof(g.c[k]));
+    g.s[k] = dt.s[k];
   }
   t.groupPlus = dt.groupPlus;
   t.groupMinus = dt.groupMinus;
@@ -324,43 +325,32 @@ void TileCaster::endAttached(uint32_t fid) {
   Faces[fid].rays = kNone;
 }
 
-/// The tetrahedron's six edge lines, each for its endpoints in vertex-id order; bit e of `flip`
-/// set where that order is the reverse of kEdge[e].
-void TileCaster::edges(const LiveTet& t, EdgeLine e[6], uint8_t& flip) const {
-  flip = 0;
-  for (int k = 0; k < 6; ++k) {
-    const int a = kEdge[k][0], b = kEdge[k][1];
-    if (t.v[a] < t.v[b]) {
-      e[k] = X.view.edge(t.c[a], t.c[b]);
-    } else {
-      e[k] = X.view.edge(t.c[b], t.c[a]);
-      flip |= uint8_t(1 << k);
-    }
+bool TileCaster::exitFace(const LiveTet& t, const TetShape& g, const EdgeLine e[6], uint8_t flip, double x, double y,
+                          uint32_t entryFace, int dir, int& best, double bw[3]) const {
+  double sd[12];
+  const int signs = tet::edgeSides(e, flip, x, y, sd);
+  int entry = 0;
+  for (int k = 0; k < 4; ++k) entry |= (t.face[k] == entryFace ? 1 : 0) << k;
+  const unsigned crossed = tet::kCrossing.mask[signs] & ~unsigned(entry);
+  const auto& fs = tet::kFaceSide;
+  if (crossed != 0 && (crossed & (crossed - 1)) == 0) {
+    // With consistent sides the line crosses two faces: the one it came through and this one.
+    best = __builtin_ctz(crossed);
+    const double sab = sd[fs[best][0]], sbc = sd[fs[best][1]], sca = sd[fs[best][2]];
+    const double inv = 1.0 / (sab + sbc + sca); // one division, not three: this runs per ray step
+    bw[0] = sbc * inv; bw[1] = sca * inv; bw[2] = sab * inv;
+    return true;
   }
-}
-
-bool TileCaster::exitFace(const LiveTet& t, const EdgeLine e[6], uint8_t flip, double x, double y, uint32_t entryFace,
-                          int dir, int& best, double bw[3]) const {
-  // The six edge sides once; each face reads three of them (side(i, j) = -side(j, i)).
-  double sd[4][4];
-  for (int k = 0; k < 6; ++k) {
-    const double s = sideAt(e[k], x, y);
-    const int a = kEdge[k][0], b = kEdge[k][1];
-    sd[a][b] = (flip >> k) & 1 ? -s : s;
-    sd[b][a] = -sd[a][b];
-  }
+  // Otherwise (inconsistent sides, in a degenerate configuration) the nearest crossed face in
+  // the walking direction (depth grows with the ray parameter).
   best = -1;
   double bestZ = 0;
   for (int k = 0; k < 4; ++k) {
-    if (t.face[k] == entryFace) continue;
-    const int a = kFace[k][0], b = kFace[k][1], c = kFace[k][2];
-    const double sab = sd[a][b], sbc = sd[b][c], sca = sd[c][a];
-    if (!((sab > 0 && sbc > 0 && sca > 0) || (sab < 0 && sbc < 0 && sca < 0))) continue;
-    const double inv = 1.0 / (sab + sbc + sca); // one division, not three: this runs per ray step
+    if (!((crossed >> k) & 1)) continue;
+    const double sab = sd[fs[k][0]], sbc = sd[fs[k][1]], sca = sd[fs[k][2]];
+    const double inv = 1.0 / (sab + sbc + sca);
     const double w[3] = {sbc * inv, sca * inv, sab * inv};
-    const double z = w[0] * t.c[a][2] + w[1] * t.c[b][2] + w[2] * t.c[c][2];
-    // With consistent sides there is exactly one; otherwise the nearest in the walking
-    // direction (depth grows with the ray parameter).
+    const double z = w[0] * g.c[kFace[k][0]][2] + w[1] * g.c[kFace[k][1]][2] + w[2] * g.c[kFace[k][2]][2];
     if (best < 0 || (dir > 0 ? z < bestZ : z > bestZ)) {
       best = k;
       bestZ = z;
@@ -373,20 +363,21 @@ bool TileCaster::exitFace(const LiveTet& t, const EdgeLine e[6], uint8_t flip, d
 void TileCaster::advance(uint32_t r, uint32_t tid, const EdgeLine e[6], uint8_t flip) {
   SubRay& ray = Rays[r];
   const LiveTet& t = Tets[tid];
+  const TetShape& g = Shapes[tid];
   const int dir = ray.dir;
   int k;
   double w[3];
-  if (!exitFace(t, e, flip, X.view.X(ray.i), X.view.Y(ray.j), ray.face, dir, k, w)) {
+  if (!exitFace(t, g, e, flip, X.view.X(ray.i), X.view.Y(ray.j), ray.face, dir, k, w)) {
     ++Dropped;
     finishRay(r);
     return;
   }
   const int* fv = kFace[k];
-  const double z = w[0] * t.c[fv[0]][2] + w[1] * t.c[fv[1]][2] + w[2] * t.c[fv[2]][2];
-  const double sx = w[0] * t.s[fv[0]] + w[1] * t.s[fv[1]] + w[2] * t.s[fv[2]];
+  const double z = w[0] * g.c[fv[0]][2] + w[1] * g.c[fv[1]][2] + w[2] * g.c[fv[2]][2];
+  const double sx = w[0] * g.s[fv[0]] + w[1] * g.s[fv[1]] + w[2] * g.s[fv[2]];
   double tx = X.view.rayT(ray.i, ray.j, z);
   ++C.pieces;
-  const double s0 = X.cellData ? t.s[0] : ray.s; // cell scalars: the tetrahedron's own value
+  const double s0 = X.cellData ? g.s[0] : ray.s; // cell scalars: the tetrahedron's own value
   if (dir > 0) {
     tx = std::max(tx, ray.t);
     deliver(r, 1, s0, sx, ray.t, tx);
@@ -409,7 +400,7 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const EdgeLine e[6], uint8_t 
 void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid) {
   SubRay& f = Rays[fr];
   SubRay& b = Rays[br];
-  const double sf = X.cellData ? Tets[tid].s[0] : f.s, sb = X.cellData ? Tets[tid].s[0] : b.s;
+  const double sf = X.cellData ? Shapes[tid].s[0] : f.s, sb = X.cellData ? Shapes[tid].s[0] : b.s;
   if (b.t > f.t) deliver(fr, 1, sf, sb, f.t, b.t);
   ++C.pieces;
   f.mate = br;
@@ -490,12 +481,13 @@ void TileCaster::process(uint32_t tid) {
   // Every step of a walker starts with a cache miss on it: ask for all of them at once.
   for (uint32_t r : taken) __builtin_prefetch(&Rays[r]);
   if (!taken.empty()) {
-    if (X.touched) X.touched[t.index >> 6].fetch_or(uint64_t(1) << (t.index & 63), std::memory_order_relaxed);
+    const uint64_t index = Shapes[tid].index;
+    if (X.touched) X.touched[index >> 6].fetch_or(uint64_t(1) << (index & 63), std::memory_order_relaxed);
     else ++C.tetsTouched;
   }
   EdgeLine e[6];
   uint8_t flip = 0;
-  if (!taken.empty()) edges(t, e, flip);
+  if (!taken.empty()) tet::edgeLines(X.view, Shapes[tid].v, Shapes[tid].c, e, flip);
   // Two walkers of one pixel in one tetrahedron are the two ends of one run (a line crosses a
   // tetrahedron once), coming from opposite sides: they meet here.
   for (uint32_t r : taken) {
@@ -526,7 +518,7 @@ void TileCaster::process(uint32_t tid) {
     }
     EdgeLine fe[6];
     uint8_t ff = 0;
-    edges(Tets[far], fe, ff);
+    tet::edgeLines(X.view, Shapes[far].v, Shapes[far].c, fe, ff);
     advance(r, far, fe, ff);
   }
   Walk.clear();
@@ -643,7 +635,7 @@ void TileCaster::composeRow(int j, Image& image, SegmentImage* out, uint32_t& ne
 
 uint64_t TileCaster::bytes() const {
   return Rays.bytesUsed() + RayNext.bytesUsed() + PixelStamp.bytesUsed() + PixelRay.bytesUsed() +
-         Faces.bytes() + Tets.bytes() +
+         Faces.bytes() + Tets.bytes() + Shapes.bytes() +
          TokenFace.capacity() * 4 + (FreeFaces.capacity() + FreeTets.capacity() + Queue.capacity()) * 4;
 }
 

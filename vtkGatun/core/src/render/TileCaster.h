@@ -70,14 +70,23 @@ struct LiveFace {
 };
 static_assert(sizeof(LiveFace) == 24, "a live face should stay small: there are many");
 
+/// An admitted tetrahedron's state: what the readiness bookkeeping reads, on every face it
+/// closes, apart from its shape (TetShape), which only its rays read: the bookkeeping then
+/// touches a small dense array (its misses on the 176 bytes of a whole record were a tenth of
+/// a frame).
 struct LiveTet {
-  uint64_t index;      // in the stream
-  uint32_t v[4];
   uint32_t face[4];    // face k is opposite v[k]
-  double c[4][3];      // camera space
-  double s[4];
   uint8_t groupPlus = 0, groupMinus = 0; // faces by sign of projected area (radix-3 table)
   bool queued = false, resident = false, alive = false;
+};
+static_assert(sizeof(LiveTet) == 24, "the bookkeeping's record should stay small");
+
+/// An admitted tetrahedron's shape, at the same slot as its LiveTet.
+struct TetShape {
+  uint64_t index;      // in the stream
+  uint32_t v[4];
+  double c[4][3];      // camera space
+  double s[4];
 };
 
 struct Rgba4 {
@@ -167,7 +176,6 @@ private:
   void finishSide(uint32_t face, uint32_t tet);
   void drainQueue();
   void forceRemaining();
-  void edges(const LiveTet& t, EdgeLine e[6], uint8_t& flip) const;
   void attach(uint32_t ray, uint32_t face);
   void addWalker(const SubRay& r); // a new walker, attached to r.face
   void advance(uint32_t ray, uint32_t tet, const EdgeLine e[6], uint8_t flip);
@@ -178,7 +186,7 @@ private:
   void endAttached(uint32_t face);
   void spawn(uint32_t face, uint32_t into, int k); // walkers on face k of tetrahedron `into`, entering it
   void buildRuns();
-  bool exitFace(const LiveTet& t, const EdgeLine e[6], uint8_t flip, double X, double Y, uint32_t entryFace, int dir,
+  bool exitFace(const LiveTet& t, const TetShape& g, const EdgeLine e[6], uint8_t flip, double X, double Y, uint32_t entryFace, int dir,
                 int& k, double w[3]) const;
   void freeTet(uint32_t tet);
   void freeFace(uint32_t face);
@@ -199,6 +207,7 @@ private:
   ChunkedArray<LiveFace> Faces;
   std::vector<uint32_t> FreeFaces;
   ChunkedArray<LiveTet> Tets;
+  ChunkedArray<TetShape> Shapes;       // as many as Tets
   std::vector<uint32_t> FreeTets;
   std::vector<uint32_t> Queue;
   std::vector<uint32_t> TokenFace; // pairing token -> face waiting for its other tet
