@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace gatun {
@@ -112,6 +113,9 @@ LinearTransferFunction::LinearTransferFunction(const TransferFunction& tf) {
   Nodes.insert(Nodes.end(), tf.opacityX.begin(), tf.opacityX.end());
   std::sort(Nodes.begin(), Nodes.end());
   Nodes.erase(std::unique(Nodes.begin(), Nodes.end()), Nodes.end());
+  for (int i = 0; i < kFewNodes; ++i)
+    Few[i] = size_t(i) < Nodes.size() ? Nodes[size_t(i)] : std::numeric_limits<double>::quiet_NaN();
+  if (Nodes.empty()) Few[0] = std::numeric_limits<double>::infinity(); // every s in interval 0
   // Interval k runs from node k - 1 to node k; both functions are linear on each, constant on
   // the two unbounded ones. Values and slopes come from the functions themselves.
   const size_t n = Nodes.size();
@@ -131,13 +135,8 @@ LinearTransferFunction::LinearTransferFunction(const TransferFunction& tf) {
   }
 }
 
-int LinearTransferFunction::interval(double s) const {
-  if (Nodes.empty() || !(s > Nodes.front())) return 0; // also NaN: the first node's values
-  if (Nodes.size() <= 16) { // the usual few nodes: counting them has no branch to mispredict
-    int k = 0;
-    for (double x : Nodes) k += s >= x ? 1 : 0;
-    return k;
-  }
+int LinearTransferFunction::intervalOfMany(double s) const {
+  if (!(s > Nodes.front())) return 0; // also NaN
   if (s >= Nodes.back()) return int(Nodes.size());
   return int(std::upper_bound(Nodes.begin(), Nodes.end(), s) - Nodes.begin());
 }

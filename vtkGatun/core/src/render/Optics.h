@@ -42,7 +42,15 @@ public:
   explicit LinearTransferFunction(const TransferFunction& tf);
   /// 0 for s <= the first node (and NaN), n for s >= the last of the n nodes, else the k with
   /// node[k - 1] <= s < node[k].
-  int interval(double s) const;
+  int interval(double s) const {
+    if (Nodes.size() > kFewNodes) return intervalOfMany(s);
+    if (!(s > Few[0])) return 0; // also NaN, and no node at all: the first node's values
+    // The usual few nodes: counting them has no branch to mispredict (the padding, NaN,
+    // counts for nothing).
+    int k = 0;
+    for (int i = 0; i < kFewNodes; ++i) k += s >= Few[i] ? 1 : 0;
+    return k;
+  }
   /// Exact piece from sf (front) to sb (back), length L, both scalars in interval k.
   inline Rgba piece(int k, double sf, double sb, double L) const;
   const std::vector<double>& nodes() const { return Nodes; }
@@ -53,7 +61,10 @@ private:
     double rgb[3], dRgb[3]; // colour and its slope
     double tau, dTau;       // attenuation (opacity / unit distance) and its slope
   };
+  int intervalOfMany(double s) const;
+  static constexpr int kFewNodes = 8;
   std::vector<double> Nodes;
+  double Few[kFewNodes];      // the nodes, when so few, padded with NaN (and +inf when none)
   std::vector<Linear> Pieces; // one per interval
 };
 
@@ -101,17 +112,19 @@ struct MiddleCoefficients {
 };
 constexpr MiddleCoefficients kMiddle;
 
+/// Horner in X of row l, from degree m up (unrolled: the compiler kept the loops).
+template <int l, int m = 0> inline double middleRow(double X) {
+  if constexpr (m == kMiddleDegree[l]) return kMiddle.c[l][m];
+  else return kMiddle.c[l][m] + X * middleRow<l, m + 1>(X);
+}
+
 inline double middleSeries(double a, double g1) {
   const double X = -0.25 * a, Y = 0.25 * g1 * g1;
-  double p[kMiddleL];
-  for (int l = 0; l < kMiddleL; ++l) { // Horner in X, the six independent of each other
-    double q = kMiddle.c[l][kMiddleDegree[l]];
-    for (int m = kMiddleDegree[l] - 1; m >= 0; --m) q = q * X + kMiddle.c[l][m];
-    p[l] = q;
-  }
-  double s = p[kMiddleL - 1];
-  for (int l = kMiddleL - 2; l >= 0; --l) s = s * Y + p[l];
-  return s;
+  static_assert(kMiddleL == 6, "one row per power of Y");
+  // The six rows are independent of each other; then Horner in Y.
+  const double p0 = middleRow<0>(X), p1 = middleRow<1>(X), p2 = middleRow<2>(X), p3 = middleRow<3>(X),
+               p4 = middleRow<4>(X), p5 = middleRow<5>(X);
+  return p0 + Y * (p1 + Y * (p2 + Y * (p3 + Y * (p4 + Y * p5))));
 }
 
 } // namespace detail

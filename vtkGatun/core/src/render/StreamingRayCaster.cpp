@@ -245,13 +245,11 @@ bool StreamingRayCaster::reachesNoPixel(const uint32_t v[4], const double (*c)[3
   if ((i1 - i0 + 1) * (j1 - j0 + 1) > 8) return false;
   // The walkers' own predicate (TileCaster::exitFace): a ray it says crosses a face is never
   // turned away here.
-  EdgeLine e[6];
-  uint8_t flip;
-  tet::edgeLines(View, v, c, e, flip);
-  double sd[12];
+  const tet::TetEdges e(View, v, c);
+  double sd[6];
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i)
-      if (tet::kCrossing.mask[tet::edgeSides(e, flip, View.X(i), View.Y(j), sd)]) return false;
+      if (tet::kCrossing.mask[e.sides(View.X(i), View.Y(j), sd)]) return false;
   return true;
 }
 

@@ -5,6 +5,9 @@
 #include "CameraSpace.h"
 
 #include <cstdint>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace gatun {
 namespace tet {
@@ -14,9 +17,11 @@ namespace tet {
 constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
 /// The six edges, in the order of EdgeLine arrays.
 constexpr int kEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-/// Face k's sides side(a, b), side(b, c), side(c, a), for kFace[k] = (a, b, c), as indices into
-/// the oriented sides of edgeSides(): edge e (kEdge order) is e, its reverse 6 + e.
-constexpr int kFaceSide[4][3] = {{3, 5, 6 + 4}, {2, 6 + 5, 6 + 1}, {0, 4, 6 + 2}, {1, 6 + 3, 6 + 0}};
+/// Where face k's sides come from: side (a, b), (b, c) or (c, a) of kFace[k] = (a, b, c), the
+/// q-th, is kFaceSign[k][q] times side kFaceEdge[k][q] of the six (each edge lies on two faces,
+/// once in either direction).
+constexpr int kFaceEdge[4][3] = {{3, 5, 4}, {2, 5, 1}, {0, 4, 2}, {1, 3, 0}};
+constexpr double kFaceSign[4][3] = {{1, 1, -1}, {1, -1, -1}, {1, 1, -1}, {1, -1, -1}};
 
 /// For each sign pattern of the six sides (bit e set where side e is positive), the faces the
 /// line crosses: those whose three sides share a sign.
@@ -26,44 +31,67 @@ struct CrossingTable {
     for (int p = 0; p < 64; ++p)
       for (int k = 0; k < 4; ++k) {
         int positive = 0;
-        for (int q = 0; q < 3; ++q) {
-          const int e = kFaceSide[k][q];
-          positive += e < 6 ? (p >> e) & 1 : 1 - ((p >> (e - 6)) & 1);
-        }
+        for (int q = 0; q < 3; ++q) positive += ((p >> kFaceEdge[k][q]) & 1) == (kFaceSign[k][q] > 0 ? 1 : 0) ? 1 : 0;
         if (positive == 0 || positive == 3) mask[p] = uint8_t(mask[p] | (1 << k));
       }
   }
 };
 constexpr CrossingTable kCrossing;
 
-/// The six edge lines, each for its endpoints in vertex-id order (what makes neighbours agree
-/// bit for bit); bit e of `flip` set where that order is the reverse of kEdge[e].
-inline void edgeLines(const ViewFrame& view, const uint32_t v[4], const double (*c)[3], EdgeLine e[6],
-                      uint8_t& flip) {
-  flip = 0;
-  for (int k = 0; k < 6; ++k) {
-    const int a = kEdge[k][0], b = kEdge[k][1];
-    if (v[a] < v[b]) {
-      e[k] = view.edge(c[a], c[b]);
-    } else {
-      e[k] = view.edge(c[b], c[a]);
-      flip = uint8_t(flip | (1 << k));
+/// A tetrahedron's six edge lines oriented as kEdge, each computed for its endpoints in vertex-id
+/// order (what makes neighbours agree bit for bit) and negated where kEdge has them the other
+/// way: negation is exact, so the sides are those of orientedSide(), and so is the side an exact
+/// zero takes (sideAt()'s, oriented alike). One array per coefficient: the six sides are then
+/// six independent multiply-adds, with no branch on the orientation.
+struct TetEdges {
+  alignas(16) double a[6];
+  alignas(16) double b[6];
+  alignas(16) double c[6];
+  alignas(16) double zero[6];
+  TetEdges(const ViewFrame& view, const uint32_t v[4], const double (*p)[3]) {
+    for (int k = 0; k < 6; ++k) {
+      const int i = kEdge[k][0], j = kEdge[k][1];
+      const bool flip = v[i] > v[j];
+      const EdgeLine e = flip ? view.edge(p[j], p[i]) : view.edge(p[i], p[j]);
+      const double sign = flip ? -1.0 : 1.0;
+      a[k] = sign * e.a;
+      b[k] = sign * e.b;
+      c[k] = sign * e.c;
+      zero[k] = sign * 1e-300;
     }
   }
-}
-
-/// Ray (x, y)'s sides against the six edges oriented as kEdge (sd[e]) and reversed (sd[6 + e]);
-/// returns their sign pattern, the index of kCrossing.
-inline int edgeSides(const EdgeLine e[6], uint8_t flip, double x, double y, double sd[12]) {
-  int signs = 0;
-  for (int k = 0; k < 6; ++k) {
-    const double s = sideAt(e[k], x, y);
-    sd[k] = (flip >> k) & 1 ? -s : s;
-    sd[6 + k] = -sd[k];
-    signs |= (sd[k] > 0 ? 1 : 0) << k;
+  /// Ray (x, y)'s sides against the six edges; returns their sign pattern (bit e set where side
+  /// e is positive), the index of kCrossing.
+  int sides(double x, double y, double sd[6]) const {
+    int signs = 0;
+#if defined(__SSE2__)
+    // Two at a time: the same operations in the same order as sideAt() (the core is built with
+    // -ffp-contract=off), so the same bits; a third of the instructions of the scalar loop.
+    const __m128d X = _mm_set1_pd(x), Y = _mm_set1_pd(y), zeros = _mm_setzero_pd();
+    for (int k = 0; k < 6; k += 2) {
+      __m128d s = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_load_pd(a + k), X), _mm_mul_pd(_mm_load_pd(b + k), Y)),
+                             _mm_load_pd(c + k));
+      const __m128d isZero = _mm_cmpeq_pd(s, zeros);
+      s = _mm_or_pd(_mm_and_pd(isZero, _mm_load_pd(zero + k)), _mm_andnot_pd(isZero, s));
+      _mm_storeu_pd(sd + k, s);
+      signs |= _mm_movemask_pd(_mm_cmpgt_pd(s, zeros)) << k;
+    }
+#else
+    for (int k = 0; k < 6; ++k) {
+      const double s = a[k] * x + b[k] * y + c[k];
+      sd[k] = s != 0.0 ? s : zero[k];
+      signs |= (sd[k] > 0 ? 1 : 0) << k;
+    }
+#endif
+    return signs;
   }
-  return signs;
-}
+  /// Face k's sides (a, b), (b, c), (c, a) among sd.
+  static void faceSides(int k, const double sd[6], double& sab, double& sbc, double& sca) {
+    sab = kFaceSign[k][0] * sd[kFaceEdge[k][0]];
+    sbc = kFaceSign[k][1] * sd[kFaceEdge[k][1]];
+    sca = kFaceSign[k][2] * sd[kFaceEdge[k][2]];
+  }
+};
 
 } // namespace tet
 } // namespace gatun

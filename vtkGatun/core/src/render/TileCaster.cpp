@@ -325,18 +325,15 @@ void TileCaster::endAttached(uint32_t fid) {
   Faces[fid].rays = kNone;
 }
 
-bool TileCaster::exitFace(const LiveTet& t, const TetShape& g, const EdgeLine e[6], uint8_t flip, double x, double y,
-                          uint32_t entryFace, int dir, int& best, double bw[3]) const {
-  double sd[12];
-  const int signs = tet::edgeSides(e, flip, x, y, sd);
-  int entry = 0;
-  for (int k = 0; k < 4; ++k) entry |= (t.face[k] == entryFace ? 1 : 0) << k;
-  const unsigned crossed = tet::kCrossing.mask[signs] & ~unsigned(entry);
-  const auto& fs = tet::kFaceSide;
+bool TileCaster::exitFace(const TetShape& g, const tet::TetEdges& e, double x, double y, unsigned entry, int dir,
+                          int& best, double bw[3]) const {
+  double sd[6];
+  const unsigned crossed = tet::kCrossing.mask[e.sides(x, y, sd)] & ~entry;
+  double sab, sbc, sca;
   if (crossed != 0 && (crossed & (crossed - 1)) == 0) {
     // With consistent sides the line crosses two faces: the one it came through and this one.
     best = __builtin_ctz(crossed);
-    const double sab = sd[fs[best][0]], sbc = sd[fs[best][1]], sca = sd[fs[best][2]];
+    tet::TetEdges::faceSides(best, sd, sab, sbc, sca);
     const double inv = 1.0 / (sab + sbc + sca); // one division, not three: this runs per ray step
     bw[0] = sbc * inv; bw[1] = sca * inv; bw[2] = sab * inv;
     return true;
@@ -347,7 +344,7 @@ bool TileCaster::exitFace(const LiveTet& t, const TetShape& g, const EdgeLine e[
   double bestZ = 0;
   for (int k = 0; k < 4; ++k) {
     if (!((crossed >> k) & 1)) continue;
-    const double sab = sd[fs[k][0]], sbc = sd[fs[k][1]], sca = sd[fs[k][2]];
+    tet::TetEdges::faceSides(k, sd, sab, sbc, sca);
     const double inv = 1.0 / (sab + sbc + sca);
     const double w[3] = {sbc * inv, sca * inv, sab * inv};
     const double z = w[0] * g.c[kFace[k][0]][2] + w[1] * g.c[kFace[k][1]][2] + w[2] * g.c[kFace[k][2]][2];
@@ -360,14 +357,15 @@ bool TileCaster::exitFace(const LiveTet& t, const TetShape& g, const EdgeLine e[
   return best >= 0;
 }
 
-void TileCaster::advance(uint32_t r, uint32_t tid, const EdgeLine e[6], uint8_t flip) {
+/// Walker r through tetrahedron tid, which it entered by the faces in `entry` (a mask: one,
+/// unless it entered through an edge or vertex): to the face it leaves by, its piece delivered.
+void TileCaster::advance(uint32_t r, uint32_t tid, const tet::TetEdges& e, unsigned entry) {
   SubRay& ray = Rays[r];
-  const LiveTet& t = Tets[tid];
   const TetShape& g = Shapes[tid];
   const int dir = ray.dir;
   int k;
   double w[3];
-  if (!exitFace(t, g, e, flip, X.view.X(ray.i), X.view.Y(ray.j), ray.face, dir, k, w)) {
+  if (!exitFace(g, e, X.view.X(ray.i), X.view.Y(ray.j), entry, dir, k, w)) {
     ++Dropped;
     finishRay(r);
     return;
@@ -387,7 +385,7 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const EdgeLine e[6], uint8_t 
   }
   ray.t = tx;
   ray.s = sx;
-  const uint32_t exit = t.face[k];
+  const uint32_t exit = Tets[tid].face[k];
   if (Faces[exit].boundary) {
     // Left the mesh without meeting its partner: only possible where the sides were not
     // consistent (a degenerate configuration); the partner then finishes on its own.
@@ -473,21 +471,22 @@ void TileCaster::process(uint32_t tid) {
   ++Stamp;
   std::vector<uint32_t>& taken = Taken; // reused: a few rays per tetrahedron
   taken.clear();
+  TakenFace.clear();
   for (int k = 0; k < 4; ++k) {
     LiveFace& f = Faces[t.face[k]];
-    for (uint32_t r = f.rays; r != kNone; r = RayNext[r]) taken.push_back(r);
+    for (uint32_t r = f.rays; r != kNone; r = RayNext[r]) {
+      taken.push_back(r);
+      TakenFace.push_back(uint8_t(k)); // the face it entered by
+    }
     f.rays = kNone;
   }
   // Every step of a walker starts with a cache miss on it: ask for all of them at once.
   for (uint32_t r : taken) __builtin_prefetch(&Rays[r]);
-  if (!taken.empty()) {
-    const uint64_t index = Shapes[tid].index;
-    if (X.touched) X.touched[index >> 6].fetch_or(uint64_t(1) << (index & 63), std::memory_order_relaxed);
-    else ++C.tetsTouched;
-  }
-  EdgeLine e[6];
-  uint8_t flip = 0;
-  if (!taken.empty()) tet::edgeLines(X.view, Shapes[tid].v, Shapes[tid].c, e, flip);
+  if (taken.empty()) return;
+  const uint64_t index = Shapes[tid].index;
+  if (X.touched) X.touched[index >> 6].fetch_or(uint64_t(1) << (index & 63), std::memory_order_relaxed);
+  else ++C.tetsTouched;
+  const tet::TetEdges e(X.view, Shapes[tid].v, Shapes[tid].c);
   // Two walkers of one pixel in one tetrahedron are the two ends of one run (a line crosses a
   // tetrahedron once), coming from opposite sides: they meet here.
   for (uint32_t r : taken) {
@@ -503,8 +502,8 @@ void TileCaster::process(uint32_t tid) {
     PixelStamp[pix] = Stamp;
     PixelRay[pix] = r;
   }
-  for (uint32_t r : taken)
-    if (!Rays[r].done) advance(r, tid, e, flip);
+  for (size_t n = 0; n < taken.size(); ++n)
+    if (!Rays[taken[n]].done) advance(taken[n], tid, e, 1u << TakenFace[n]);
   // Draining: continue through resident tetrahedra. Inconsistent sides in a degenerate
   // configuration could send a ray back and forth; the bound turns that into a dropped ray.
   const size_t bound = 4 * Tets.size() + 1024;
@@ -516,10 +515,9 @@ void TileCaster::process(uint32_t tid) {
       finishRay(r);
       continue;
     }
-    EdgeLine fe[6];
-    uint8_t ff = 0;
-    tet::edgeLines(X.view, Shapes[far].v, Shapes[far].c, fe, ff);
-    advance(r, far, fe, ff);
+    unsigned entry = 0;
+    for (int k = 0; k < 4; ++k) entry |= (Tets[far].face[k] == Rays[r].face ? 1u : 0u) << k;
+    advance(r, far, tet::TetEdges(X.view, Shapes[far].v, Shapes[far].c), entry);
   }
   Walk.clear();
 }

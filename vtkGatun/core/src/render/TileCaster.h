@@ -7,6 +7,7 @@
 #include "CameraSpace.h"
 #include "Optics.h"
 #include "PageArray.h"
+#include "TetTopology.h"
 #include "gatun/Render.h"
 
 #include <atomic>
@@ -178,7 +179,7 @@ private:
   void forceRemaining();
   void attach(uint32_t ray, uint32_t face);
   void addWalker(const SubRay& r); // a new walker, attached to r.face
-  void advance(uint32_t ray, uint32_t tet, const EdgeLine e[6], uint8_t flip);
+  void advance(uint32_t ray, uint32_t tet, const tet::TetEdges& e, unsigned entry);
   void meet(uint32_t front, uint32_t back, uint32_t tet);
   void finishRay(uint32_t ray);
   uint32_t bandPixel(const SubRay& r) const { return uint32_t(Band.local(r.j)) * uint32_t(X.view.width) + r.i; }
@@ -186,8 +187,8 @@ private:
   void endAttached(uint32_t face);
   void spawn(uint32_t face, uint32_t into, int k); // walkers on face k of tetrahedron `into`, entering it
   void buildRuns();
-  bool exitFace(const LiveTet& t, const TetShape& g, const EdgeLine e[6], uint8_t flip, double X, double Y, uint32_t entryFace, int dir,
-                int& k, double w[3]) const;
+  bool exitFace(const TetShape& g, const tet::TetEdges& e, double X, double Y, unsigned entry, int dir, int& k,
+                double w[3]) const;
   void freeTet(uint32_t tet);
   void freeFace(uint32_t face);
   uint32_t newFace(bool boundary);
@@ -213,6 +214,7 @@ private:
   std::vector<uint32_t> TokenFace; // pairing token -> face waiting for its other tet
   std::vector<std::pair<uint32_t, uint32_t>> Walk; // (ray, resident tet) when draining
   std::vector<uint32_t> Taken;
+  std::vector<uint8_t> TakenFace;      // per taken walker: the face it entered by
   uint32_t Stamp = 0;     // processing round, for PixelStamp
   uint8_t SpawnFaces = 0; // admit(): faces whose other side was transparent
   uint64_t LiveTetCount = 0, LiveFaceCount = 0, RaysInFlight = 0, Dropped = 0, Consumed = 0, Spawned = 0;
