@@ -427,7 +427,7 @@ void StreamingRayCaster::gather(const std::vector<std::unique_ptr<TileCaster>>& 
 
 Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
   Start = std::chrono::steady_clock::now();
-  if (Cam.width <= 0 || Cam.height <= 0 || Cam.width > 16384 || Cam.height > 16384)
+  if (Cam.width <= 0 || Cam.height <= 0 || Cam.width > kMaxImageSide || Cam.height > kMaxImageSide)
     return {StatusCode::InvalidArgument, "image size must be between 1 and 16384 pixels per side"};
   if (Tf.colorX.size() != Tf.colorRGB.size() || Tf.opacityX.size() != Tf.opacity.size() || !(Tf.unitDistance > 0))
     return {StatusCode::InvalidArgument, "invalid transfer function"};
@@ -454,14 +454,14 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
   // The boundary is projected once when one pass will do (the crossings kept for it), and
   // counted only, then projected slab by slab, when the walkers would exceed the budget.
   const bool budget = Reopen && Opt.maxWalkerBytes > 0;
-  Projection whole = projectBoundary(0, Cam.height, budget ? Opt.maxWalkerBytes / sizeof(SubRay) : npix * 4);
+  Projection whole = projectBoundary(0, Cam.height, budget ? Opt.maxWalkerBytes / kBytesPerWalker : npix * 4);
   const std::vector<uint64_t> perRow = std::move(whole.perRow); // (the crossings only go on)
   uint64_t crossings = 0;
   for (uint64_t n : perRow) crossings += n;
   Passes = 1;
   if (budget)
     Passes = int(std::min<uint64_t>(uint64_t(Cam.height),
-                                    (crossings * sizeof(SubRay) + Opt.maxWalkerBytes - 1) / Opt.maxWalkerBytes));
+                                    (crossings * kBytesPerWalker + Opt.maxWalkerBytes - 1) / Opt.maxWalkerBytes));
   Passes = std::max(1, Passes);
   if (Passes > 1 || !whole.complete) whole.parts.clear(); // (their pages go back at once)
   const std::vector<int> slabs = splitRows(perRow, 0, Cam.height, Passes);

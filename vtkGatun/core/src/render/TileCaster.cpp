@@ -46,37 +46,36 @@ void TileCaster::setup(const Crossing* crossings, const std::vector<size_t>& row
   // Room for as many again spawned walkers, which is address space until they exist.
   Rays.reserve(2 * n + 1024);
   RayNext.reserve(2 * n + 1024);
-  auto addRay = [&](const Crossing& c, int8_t dir) {
+  Ends.reserve(2 * n + 1024);
+  auto addRay = [&](const Crossing& c, int dir) {
     SubRay r;
-    r.t = r.t0 = c.t;
-    r.s = c.s;
-    r.dir = dir;
+    r.t = c.t;
     r.face = c.face;
-    r.i = uint16_t(c.pixel % W);
-    r.j = uint16_t(c.pixel / W);
-    addWalker(r);
+    r.setPixel(int(c.pixel % W), int(c.pixel / W), dir);
+    addWalker(r, c.t);
   };
-  for (int row : Band.rows()) {
-    const Crossing* end = crossings + rowStart[size_t(row - row0) + 1];
-    for (const Crossing* i = crossings + rowStart[size_t(row - row0)]; i < end;) {
-      const Crossing* j = i;
-      while (j < end && j->pixel == i->pixel) ++j;
-      const double lim = X.limit[i->pixel];
-      // Along the whole line the crossings pair up (the boundary is closed; an odd last one, from a
-      // non-manifold boundary, has no partner and is ignored). A segment is walked from both of its
-      // boundary ends even where the near or far plane or opaque geometry cuts it: only the
-      // integration is clipped to [0, limit]. Rays then never start or end inside a tetrahedron,
-      // which the readiness argument needs.
-      for (const Crossing* k = i; k + 1 < j; k += 2) {
-        if (k[1].t <= 0 || k[0].t >= lim) continue; // wholly behind the origin or beyond the limit
-        addRay(k[0], 1);  // from the front
-        addRay(k[1], -1); // from the back
+  // Per row, the walkers from the front first, then those from the back: a tetrahedron's rays
+  // are neighbouring pixels walking the same way, two of them to a cache line.
+  for (int row : Band.rows())
+    for (int dir : {1, -1}) {
+      const Crossing* end = crossings + rowStart[size_t(row - row0) + 1];
+      for (const Crossing* i = crossings + rowStart[size_t(row - row0)]; i < end;) {
+        const Crossing* j = i;
+        while (j < end && j->pixel == i->pixel) ++j;
+        const double lim = X.limit[i->pixel];
+        // Along the whole line the crossings pair up (the boundary is closed; an odd last one, from
+        // a non-manifold boundary, has no partner and is ignored). A segment is walked from both
+        // of its boundary ends even where the near or far plane or opaque geometry cuts it: only
+        // the integration is clipped to [0, limit]. Rays then never start or end inside a
+        // tetrahedron, which the readiness argument needs.
+        for (const Crossing* k = i; k + 1 < j; k += 2) {
+          if (k[1].t <= 0 || k[0].t >= lim) continue; // wholly behind the origin or beyond the limit
+          addRay(dir > 0 ? k[0] : k[1], dir);
+        }
+        i = j;
       }
-      i = j;
     }
-  }
-  PixelStamp.assignZero(npix); // stamps start at 1: no pixel is taken yet
-  PixelRay.assignZero(npix);   // read only where the stamp matches
+  Taker.assignZero(npix); // stamps start at 1: no pixel is taken yet (rays read only where they match)
   RaysInFlight = Rays.size();
   C.segments = Rays.size() / 2;
   sample(); // every walker is in flight now: often the peak
@@ -97,7 +96,7 @@ void TileCaster::freeFace(uint32_t id) {
   LiveFace& f = Faces[id];
   for (uint32_t r = f.rays; r != kNone;) { // nobody can take these any more
     uint32_t n = RayNext[r];
-    if (!Rays[r].done) {
+    if (!Rays[r].done()) {
       ++Dropped;
       finishRay(r);
     }
@@ -215,15 +214,13 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
     if (Band.local(j) < 0) continue; // another band's row
     for (int i = i0; i <= i1; ++i) {
       SubRay r;
-      if (!X.view.crossing(i, j, ids, c, sv, r.t, r.s)) continue;
+      double s;
+      if (!X.view.crossing(i, j, ids, c, sv, r.t, s)) continue;
       const double along = X.view.parallel() ? nrm[2] : nrm[0] * X.view.X(i) + nrm[1] * X.view.Y(j) + nrm[2];
       if (along == 0) continue; // in the face's plane: the ray does not enter through it
-      r.t0 = r.t;
-      r.dir = along > 0 ? 1 : -1;
       r.face = fid;
-      r.i = uint16_t(i);
-      r.j = uint16_t(j);
-      addWalker(r);
+      r.setPixel(i, j, along > 0 ? 1 : -1);
+      addWalker(r, r.t);
       ++Spawned;
       C.peakRaysInFlight = std::max<uint64_t>(C.peakRaysInFlight, ++RaysInFlight);
     }
@@ -310,8 +307,8 @@ void TileCaster::finishSide(uint32_t fid, uint32_t tet) {
 
 void TileCaster::finishRay(uint32_t r) {
   SubRay& ray = Rays[r];
-  if (ray.done) return;
-  ray.done = true;
+  if (ray.done()) return;
+  ray.markDone();
   --RaysInFlight;
   if (!FirstDone) {
     FirstDone = true;
@@ -326,8 +323,7 @@ void TileCaster::endAttached(uint32_t fid) {
 }
 
 bool TileCaster::exitFace(const TetShape& g, const tet::TetEdges& e, double x, double y, unsigned entry, int dir,
-                          int& best, double bw[3]) const {
-  double sd[6];
+                          int& best, double bw[3], double sd[6]) const {
   const unsigned crossed = tet::kCrossing.mask[e.sides(x, y, sd)] & ~entry;
   double sab, sbc, sca;
   if (crossed != 0 && (crossed & (crossed - 1)) == 0) {
@@ -362,20 +358,25 @@ bool TileCaster::exitFace(const TetShape& g, const tet::TetEdges& e, double x, d
 void TileCaster::advance(uint32_t r, uint32_t tid, const tet::TetEdges& e, unsigned entry) {
   SubRay& ray = Rays[r];
   const TetShape& g = Shapes[tid];
-  const int dir = ray.dir;
+  const int dir = ray.dir();
   int k;
-  double w[3];
-  if (!exitFace(g, e, X.view.X(ray.i), X.view.Y(ray.j), entry, dir, k, w)) {
+  double w[3], sd[6];
+  if (!exitFace(g, e, X.view.X(ray.i()), X.view.Y(ray.j()), entry, dir, k, w, sd)) {
     ++Dropped;
     finishRay(r);
     return;
   }
   const int* fv = kFace[k];
   const double z = w[0] * g.c[fv[0]][2] + w[1] * g.c[fv[1]][2] + w[2] * g.c[fv[2]][2];
-  const double sx = w[0] * g.s[fv[0]] + w[1] * g.s[fv[1]] + w[2] * g.s[fv[2]];
-  double tx = X.view.rayT(ray.i, ray.j, z);
+  double tx = X.view.rayT(ray.i(), ray.j(), z);
   ++C.pieces;
-  const double s0 = X.cellData ? g.s[0] : ray.s; // cell scalars: the tetrahedron's own value
+  double s0, sx;
+  if (X.cellData) {
+    s0 = sx = g.s[0]; // cell scalars: the tetrahedron's own value
+  } else {
+    s0 = scalarAt(g, sd, __builtin_ctz(entry));
+    sx = w[0] * g.s[fv[0]] + w[1] * g.s[fv[1]] + w[2] * g.s[fv[2]];
+  }
   if (dir > 0) {
     tx = std::max(tx, ray.t);
     deliver(r, 1, s0, sx, ray.t, tx);
@@ -384,7 +385,6 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const tet::TetEdges& e, unsig
     deliver(r, -1, sx, s0, tx, ray.t);
   }
   ray.t = tx;
-  ray.s = sx;
   const uint32_t exit = Tets[tid].face[k];
   if (Faces[exit].boundary) {
     // Left the mesh without meeting its partner: only possible where the sides were not
@@ -395,14 +395,33 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const tet::TetEdges& e, unsig
   attach(r, exit);
 }
 
-void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid) {
+/// The scalar where a ray with sides sd crosses face k of g, which it crosses.
+double TileCaster::scalarAt(const TetShape& g, const double sd[6], int k) const {
+  double sab, sbc, sca;
+  tet::TetEdges::faceSides(k, sd, sab, sbc, sca);
+  const double inv = 1.0 / (sab + sbc + sca);
+  const int* fv = kFace[k];
+  return (sbc * inv) * g.s[fv[0]] + (sca * inv) * g.s[fv[1]] + (sab * inv) * g.s[fv[2]];
+}
+
+void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid, const tet::TetEdges& e, unsigned frontEntry,
+                      unsigned backEntry) {
   SubRay& f = Rays[fr];
   SubRay& b = Rays[br];
-  const double sf = X.cellData ? Shapes[tid].s[0] : f.s, sb = X.cellData ? Shapes[tid].s[0] : b.s;
-  if (b.t > f.t) deliver(fr, 1, sf, sb, f.t, b.t);
+  if (b.t > f.t) {
+    const TetShape& g = Shapes[tid];
+    double sf = g.s[0], sb = g.s[0];
+    if (!X.cellData) { // where each entered: both on the same pixel ray, so the same sides
+      double sd[6];
+      e.sides(X.view.X(f.i()), X.view.Y(f.j()), sd);
+      sf = scalarAt(g, sd, __builtin_ctz(frontEntry));
+      sb = scalarAt(g, sd, __builtin_ctz(backEntry));
+    }
+    deliver(fr, 1, sf, sb, f.t, b.t);
+  }
   ++C.pieces;
-  f.mate = br;
-  b.mate = fr;
+  Ends[fr].mate = br;
+  Ends[br].mate = fr;
   finishRay(fr);
   finishRay(br);
 }
@@ -417,7 +436,7 @@ Rgba TileCaster::integrate(double s0, double s1, double t0, double t1) const {
 /// colour is kept in float between pieces: its rounding, ~1e-7 per piece, stays far below an
 /// 8-bit level (the pieces themselves are integrated in double).
 void TileCaster::deliver(uint32_t r, int dir, double s0, double s1, double t0, double t1) {
-  const double a = std::max(t0, 0.0), b = std::min(t1, double(Rays[r].limit));
+  const double a = std::max(t0, 0.0), b = std::min(t1, double(X.limit[imagePixel(Rays[r])]));
   if (!(b > a)) return;
   Rgba piece;
   if (a == t0 && b == t1) {
@@ -458,12 +477,12 @@ void TileCaster::attach(uint32_t r, uint32_t fid) {
   f.rays = r;
 }
 
-void TileCaster::addWalker(const SubRay& r) {
+void TileCaster::addWalker(const SubRay& r, double t0) {
   LiveFace& f = Faces[r.face];
   RayNext.push_back(f.rays);
   f.rays = uint32_t(Rays.size());
   Rays.push_back(r); // grows by a quarter: the walkers are the largest thing the engine holds
-  Rays[Rays.size() - 1].limit = X.limit[imagePixel(r)];
+  Ends.push_back(WalkerEnd{t0, kNone});
 }
 
 void TileCaster::process(uint32_t tid) {
@@ -489,27 +508,29 @@ void TileCaster::process(uint32_t tid) {
   const tet::TetEdges e(X.view, Shapes[tid].v, Shapes[tid].c);
   // Two walkers of one pixel in one tetrahedron are the two ends of one run (a line crosses a
   // tetrahedron once), coming from opposite sides: they meet here.
-  for (uint32_t r : taken) {
-    if (Rays[r].done) continue;
-    const uint32_t pix = bandPixel(Rays[r]);
-    if (PixelStamp[pix] == Stamp) {
-      const uint32_t o = PixelRay[pix];
-      if (!Rays[o].done && Rays[o].dir != Rays[r].dir) {
-        Rays[r].dir > 0 ? meet(r, o, tid) : meet(o, r, tid);
+  for (size_t n = 0; n < taken.size(); ++n) {
+    const uint32_t r = taken[n];
+    if (Rays[r].done()) continue;
+    PixelTaken& p = Taker[bandPixel(Rays[r])];
+    if (p.stamp == Stamp) {
+      const uint32_t o = taken[p.ray]; // (the slot in `taken`, for its entry face)
+      if (!Rays[o].done() && Rays[o].dir() != Rays[r].dir()) {
+        const unsigned re = 1u << TakenFace[n], oe = 1u << TakenFace[p.ray];
+        Rays[r].dir() > 0 ? meet(r, o, tid, e, re, oe) : meet(o, r, tid, e, oe, re);
         continue;
       }
     }
-    PixelStamp[pix] = Stamp;
-    PixelRay[pix] = r;
+    p.stamp = Stamp;
+    p.ray = uint32_t(n);
   }
   for (size_t n = 0; n < taken.size(); ++n)
-    if (!Rays[taken[n]].done) advance(taken[n], tid, e, 1u << TakenFace[n]);
+    if (!Rays[taken[n]].done()) advance(taken[n], tid, e, 1u << TakenFace[n]);
   // Draining: continue through resident tetrahedra. Inconsistent sides in a degenerate
   // configuration could send a ray back and forth; the bound turns that into a dropped ray.
   const size_t bound = 4 * Tets.size() + 1024;
   for (size_t i = 0; i < Walk.size(); ++i) {
     auto [r, far] = Walk[i];
-    if (Rays[r].done) continue;
+    if (Rays[r].done()) continue;
     if (i > bound) {
       ++Dropped;
       finishRay(r);
@@ -561,7 +582,7 @@ void TileCaster::finish() {
   forceRemaining();
   for (uint32_t f = 0; f < Faces.size(); ++f)
     for (uint32_t r = Faces[f].rays; r != kNone; r = RayNext[r])
-      if (!Rays[r].done) {
+      if (!Rays[r].done()) {
         ++Dropped;
         finishRay(r);
       }
@@ -583,7 +604,7 @@ void TileCaster::buildRuns() {
   }
   PixelRuns.assign(npix + 1, 0);
   size_t most = 0; // a run per front walker and per back one that met nobody
-  for (const SubRay& r : Rays) most += r.dir > 0 || r.mate == kNone ? 1 : 0;
+  for (uint32_t r = 0; r < Rays.size(); ++r) most += Rays[r].dir() > 0 || Ends[r].mate == kNone ? 1 : 0;
   RunEntry.reserve(most);
   RunColour.reserve(most);
   std::vector<std::pair<double, Rgba>> runs;
@@ -592,11 +613,12 @@ void TileCaster::buildRuns() {
     runs.clear();
     for (uint32_t k = first[p]; k < first[p + 1]; ++k) {
       const SubRay& w = Rays[order[k]];
-      if (w.dir < 0 && w.mate != kNone) continue; // with its front walker
+      const WalkerEnd& end = Ends[order[k]];
+      if (w.dir() < 0 && end.mate != kNone) continue; // with its front walker
       Rgba c = colour(order[k]);
-      if (w.dir > 0 && w.mate != kNone) c.over(colour(w.mate));
+      if (w.dir() > 0 && end.mate != kNone) c.over(colour(end.mate));
       if (c.r == 0 && c.g == 0 && c.b == 0 && c.a == 0) continue;
-      runs.emplace_back(w.dir > 0 ? w.t0 : w.t, c);
+      runs.emplace_back(w.dir() > 0 ? end.t0 : w.t, c);
     }
     std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     PixelRuns[p] = uint32_t(RunEntry.size());
@@ -608,6 +630,7 @@ void TileCaster::buildRuns() {
   PixelRuns[npix] = uint32_t(RunEntry.size());
   Rays.release(); // composited: only the runs are needed now
   RayNext.release();
+  Ends.release();
 }
 
 // ---- output -------------------------------------------------------------------------------
@@ -632,7 +655,7 @@ void TileCaster::composeRow(int j, Image& image, SegmentImage* out, uint32_t& ne
 }
 
 uint64_t TileCaster::bytes() const {
-  return Rays.bytesUsed() + RayNext.bytesUsed() + PixelStamp.bytesUsed() + PixelRay.bytesUsed() +
+  return Rays.bytesUsed() + RayNext.bytesUsed() + Ends.bytesUsed() + Taker.bytesUsed() +
          Faces.bytes() + Tets.bytes() + Shapes.bytes() +
          TokenFace.capacity() * 4 + (FreeFaces.capacity() + FreeTets.capacity() + Queue.capacity()) * 4;
 }

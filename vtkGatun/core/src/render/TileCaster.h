@@ -18,6 +18,8 @@
 namespace gatun {
 
 constexpr uint32_t kNone = 0xFFFFFFFFu;
+/// The largest image side the engine takes (StreamingRayCaster::run checks it).
+constexpr int kMaxImageSide = 16384;
 
 /// A tetrahedron as the decoding side hands it over: adjacency plus copies of what the casters
 /// need, so they never read the stream's growing vertex table, and everything about it that
@@ -40,22 +42,43 @@ struct DecodedTet {
 /// front (dir -1). The two walkers of a run meet in the middle; one that reaches the far end
 /// alone covers the run by itself. The walkers that start on the boundary are set up first, in
 /// pairs per segment; those that start next to transparent tetrahedra are spawned when both
-/// sides of their face are known. One cache line, colour included: rays are visited in decode
-/// order, i.e. all over the array, and every step then costs one cache miss. The list of rays
-/// attached to a face is kept apart (TileCaster::RayNext): walking it then touches a small
-/// dense array, and the rays themselves can be fetched all at once.
-struct alignas(64) SubRay {
+/// sides of their face are known.
+/// Rays are visited in decode order, i.e. all over the array, and a step costs a cache miss
+/// wherever the walker was evicted since its last one: the walkers are most of what a frame
+/// touches, so they hold only what every step reads, in half a cache line. The scalar where a
+/// walker stands is not kept: each step finds it again from the sides of the face it entered by
+/// (the same sides that face had as the exit of its previous tetrahedron, see CameraSpace.h). Its
+/// pixel's ray length is read from CastContext::limit (pixel-coherent, and small), and what only
+/// its end needs is kept apart (WalkerEnd), as is the list of rays attached to a face
+/// (TileCaster::RayNext): walking that touches a small dense array, and the rays themselves can
+/// then be fetched all at once.
+struct alignas(32) SubRay {
   uint32_t face = kNone;  // face it is attached to
-  uint32_t mate = kNone;  // the walker it met, the other end of its run
-  double t = 0, s = 0;    // position along the ray and scalar there
-  double t0 = 0;          // where it started
+  uint32_t bits = 0;      // pixel i (15 bits), j (15 bits), walking backwards, done
+  double t = 0;           // position along the ray
   float acc[4] = {0, 0, 0, 0}; // premultiplied RGBA: front ones composited over, back ones under
-  float limit = 0;        // its pixel's ray length (CastContext::limit), here to spare a miss per step
-  uint16_t i = 0, j = 0;  // its pixel
-  int8_t dir = 1;
-  bool done = false;
+
+  int i() const { return int(bits & 0x7FFFu); }
+  int j() const { return int((bits >> 15) & 0x7FFFu); }
+  int dir() const { return (bits >> 30) & 1u ? -1 : 1; }
+  bool done() const { return (bits >> 31) != 0; }
+  void setPixel(int pi, int pj, int direction) {
+    bits = uint32_t(pi) | (uint32_t(pj) << 15) | (direction < 0 ? 1u << 30 : 0u);
+  }
+  void markDone() { bits |= 1u << 31; }
 };
-static_assert(sizeof(SubRay) == 64, "a walker should fill one cache line");
+static_assert(sizeof(SubRay) == 32, "two walkers to a cache line");
+static_assert(kMaxImageSide <= 0x8000, "a pixel index should fit in 15 bits");
+
+/// What a walker's run needs once it has ended.
+struct WalkerEnd {
+  double t0 = 0;         // where it started along the ray
+  uint32_t mate = kNone; // the walker it met, the other end of its run
+};
+
+/// What a walker costs in all (its record, its link in a face's list, its end), for the budget
+/// of walkers a pass may hold (RenderOptions::maxWalkerBytes).
+constexpr size_t kBytesPerWalker = sizeof(SubRay) + sizeof(uint32_t) + sizeof(WalkerEnd);
 
 /// A face seen by at least one admitted tetrahedron, alive while some side still needs it.
 /// Known by its slot alone (the stream pairs the sides of interior faces, TokenFace), so it
@@ -178,17 +201,20 @@ private:
   void drainQueue();
   void forceRemaining();
   void attach(uint32_t ray, uint32_t face);
-  void addWalker(const SubRay& r); // a new walker, attached to r.face
+  void addWalker(const SubRay& r, double t0); // a new walker, attached to r.face
   void advance(uint32_t ray, uint32_t tet, const tet::TetEdges& e, unsigned entry);
-  void meet(uint32_t front, uint32_t back, uint32_t tet);
+  void meet(uint32_t front, uint32_t back, uint32_t tet, const tet::TetEdges& e, unsigned frontEntry, unsigned backEntry);
+  double scalarAt(const TetShape& g, const double sd[6], int face) const;
   void finishRay(uint32_t ray);
-  uint32_t bandPixel(const SubRay& r) const { return uint32_t(Band.local(r.j)) * uint32_t(X.view.width) + r.i; }
-  uint32_t imagePixel(const SubRay& r) const { return uint32_t(r.j) * uint32_t(X.view.width) + r.i; }
+  uint32_t bandPixel(const SubRay& r) const { return uint32_t(Band.local(r.j())) * uint32_t(X.view.width) + uint32_t(r.i()); }
+  uint32_t imagePixel(const SubRay& r) const { return uint32_t(r.j()) * uint32_t(X.view.width) + uint32_t(r.i()); }
   void endAttached(uint32_t face);
   void spawn(uint32_t face, uint32_t into, int k); // walkers on face k of tetrahedron `into`, entering it
   void buildRuns();
+  /// The face of g the ray (X, Y) leaves by, having entered by the faces in `entry`, with the
+  /// weights of its exit point there; sd gets the ray's six sides.
   bool exitFace(const TetShape& g, const tet::TetEdges& e, double X, double Y, unsigned entry, int dir, int& k,
-                double w[3]) const;
+                double w[3], double sd[6]) const;
   void freeTet(uint32_t tet);
   void freeFace(uint32_t face);
   uint32_t newFace(bool boundary);
@@ -200,8 +226,13 @@ private:
   BandRows Band;
   size_t Index;
   PageArray<SubRay> Rays;
+  PageArray<WalkerEnd> Ends;           // per walker
   PageArray<uint32_t> RayNext;         // per walker: the next one attached to the same face
-  PageArray<uint32_t> PixelStamp, PixelRay; // per band pixel: which walker a tetrahedron took
+  /// Per band pixel: which walker the tetrahedron being processed (Stamp) took.
+  struct PixelTaken {
+    uint32_t stamp, ray;
+  };
+  PageArray<PixelTaken> Taker;
   std::vector<uint32_t> PixelRuns;     // per band pixel: first run (after finish())
   PageArray<double> RunEntry;          // per run: where it starts along the ray
   PageArray<Rgba4> RunColour;
@@ -215,7 +246,7 @@ private:
   std::vector<std::pair<uint32_t, uint32_t>> Walk; // (ray, resident tet) when draining
   std::vector<uint32_t> Taken;
   std::vector<uint8_t> TakenFace;      // per taken walker: the face it entered by
-  uint32_t Stamp = 0;     // processing round, for PixelStamp
+  uint32_t Stamp = 0;     // processing round, for Taker
   uint8_t SpawnFaces = 0; // admit(): faces whose other side was transparent
   uint64_t LiveTetCount = 0, LiveFaceCount = 0, RaysInFlight = 0, Dropped = 0, Consumed = 0, Spawned = 0;
   bool FirstDone = false;
