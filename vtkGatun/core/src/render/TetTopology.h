@@ -15,7 +15,7 @@ namespace tet {
 /// Faces of tetrahedron (0,1,2,3) with the orientation induced by its vertex order: face k
 /// omits vertex k.
 constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-/// The six edges, in the order of EdgeLine arrays.
+/// The six edges, in the order of TetEdges' arrays.
 constexpr int kEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
 /// Where face k's sides come from: side (a, b), (b, c) or (c, a) of kFace[k] = (a, b, c), the
 /// q-th, is kFaceSign[k][q] times side kFaceEdge[k][q] of the six (each edge lies on two faces,

@@ -214,7 +214,7 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
     if (Band.local(j) < 0) continue; // another band's row
     for (int i = i0; i <= i1; ++i) {
       SubRay r;
-      double s;
+      double s; // (not kept: its first step finds it again)
       if (!X.view.crossing(i, j, ids, c, sv, r.t, s)) continue;
       const double along = X.view.parallel() ? nrm[2] : nrm[0] * X.view.X(i) + nrm[1] * X.view.Y(j) + nrm[2];
       if (along == 0) continue; // in the face's plane: the ray does not enter through it
@@ -353,8 +353,8 @@ bool TileCaster::exitFace(const TetShape& g, const tet::TetEdges& e, double x, d
   return best >= 0;
 }
 
-/// Walker r through tetrahedron tid, which it entered by the faces in `entry` (a mask: one,
-/// unless it entered through an edge or vertex): to the face it leaves by, its piece delivered.
+/// Walker r through tetrahedron tid, which it entered by face ctz(entry) (a one-bit mask): to
+/// the face it leaves by, its piece delivered.
 void TileCaster::advance(uint32_t r, uint32_t tid, const tet::TetEdges& e, unsigned entry) {
   SubRay& ray = Rays[r];
   const TetShape& g = Shapes[tid];
@@ -538,6 +538,11 @@ void TileCaster::process(uint32_t tid) {
     }
     unsigned entry = 0;
     for (int k = 0; k < 4; ++k) entry |= (Tets[far].face[k] == Rays[r].face ? 1u : 0u) << k;
+    if (entry == 0) { // (attach() hands over only faces of `far`)
+      ++Dropped;
+      finishRay(r);
+      continue;
+    }
     advance(r, far, tet::TetEdges(X.view, Shapes[far].v, Shapes[far].c), entry);
   }
   Walk.clear();

@@ -94,10 +94,8 @@ struct LiveFace {
 };
 static_assert(sizeof(LiveFace) == 24, "a live face should stay small: there are many");
 
-/// An admitted tetrahedron's state: what the readiness bookkeeping reads, on every face it
-/// closes, apart from its shape (TetShape), which only its rays read: the bookkeeping then
-/// touches a small dense array (its misses on the 176 bytes of a whole record were a tenth of
-/// a frame).
+/// An admitted tetrahedron's state: what the readiness bookkeeping reads on every face it
+/// closes, apart from its shape (TetShape), which only its rays read.
 struct LiveTet {
   uint32_t face[4];    // face k is opposite v[k]
   uint8_t groupPlus = 0, groupMinus = 0; // faces by sign of projected area (radix-3 table)
