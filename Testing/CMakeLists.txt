@@ -33,6 +33,7 @@ add_library(gatunTestSupport STATIC
   Common/GatunTestUtilities.cxx
   Generators/MeshGenerators.cxx)
 target_include_directories(gatunTestSupport PUBLIC
+  "${CMAKE_SOURCE_DIR}/vtkGatun/core/test"
   "${CMAKE_CURRENT_SOURCE_DIR}/Common" "${CMAKE_CURRENT_SOURCE_DIR}/Generators")
 target_link_libraries(gatunTestSupport PUBLIC
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOLegacy VTK::IOXML

@@ -8,6 +8,7 @@
 #include "ImageCompare.h"
 #include "ReferenceRenderer.h"
 #include "RenderMeshes.h"
+#include "TetGenShapes.h"
 #include "gatun/Gatun.h"
 #include "gatun/Render.h"
 
@@ -850,6 +851,44 @@ TEST(RenderStream, NonConvexShapes) {
     checkView(c, "parallel along -z, walls on pixel centres",
               makeCamera({31.0 / 64, 31.0 / 64, 3}, {31.0 / 64, 31.0 / 64, 0}, {0, 1, 0}, true, 0.5, 32, 32), kTf, env);
   }
+}
+
+// TetGen's quality meshes (irregular cells, unlike the lattices above) of the two non-convex
+// shapes: rays through the slab's hole and across the notch of its L leave and re-enter the
+// mesh, and rays through the box cross its cavity (two segments, nested boundary shells). Also
+// a perspective eye exactly on one of the irregular mesh's vertices.
+TEST(RenderStream, TetGenMeshes) {
+  const std::string dir = ::testing::TempDir();
+  std::string error;
+  // The slab, [0,4]^2 x [0,1.5], and the box, [0,3]^3, scaled to about the unit box (0.25 is
+  // exact; a third is not, and need not be: the oracle reads the same doubles).
+  Mesh slab = tetgenMesh(holedSlabPoly(), "pq1.4a0.004", 0.25, dir, "gatun_tetgen_slab", &error);
+  ASSERT_GT(slab.tetCount(), 0u) << error;
+  Mesh box = tetgenMesh(cavityBoxPoly(), "pq1.4a0.01", 1.0 / 3, dir, "gatun_tetgen_cavity", &error);
+  ASSERT_GT(box.tetCount(), 0u) << error;
+  const Case holed = prepare("tetgen holed L slab", std::move(slab));
+  const Case cavity = prepare("tetgen box with cavity", std::move(box));
+  std::printf("[render] tetgen meshes: holed slab %llu tetrahedra, box with cavity %llu\n",
+              (unsigned long long)holed.mesh.tetCount(), (unsigned long long)cavity.mesh.tetCount());
+  // The hole is [0.15, 0.35]^2 across z in [0, 0.375]; the L's notch is [0.5, 1]^2.
+  checkView(holed, "perspective 60 oblique, across the notch", makeCamera({1.6, 1.5, 0.9}, {0.35, 0.4, 0.1}, {0, 0, 1}, false, 60, 48, 48), kTf);
+  checkView(holed, "parallel along -z, through the hole", makeCamera({0.5, 0.5, 3}, {0.5, 0.5, 0}, {0, 1, 0}, true, 0.55, 48, 48), kTf);
+  checkView(holed, "parallel along -x, in and out of the hole", makeCamera({3, 0.25, 0.19}, {0, 0.25, 0.19}, {0, 0, 1}, true, 0.3, 48, 48), kTf);
+  checkView(cavity, "parallel along -y, across the cavity", makeCamera({0.5, 3, 0.5}, {0.5, 0, 0.5}, {0, 0, 1}, true, 0.55, 48, 48), kTf);
+  checkView(cavity, "perspective 60 from inside the cavity", makeCamera({0.45, 0.52, 0.49}, {0.9, 0.1, 0.2}, {0, 0, 1}, false, 60, 48, 48), kTf);
+  // The eye on the slab's vertex nearest a point inside its material.
+  const std::array<double, 3> inside{0.7, 0.25, 0.19};
+  std::array<double, 3> eye{0, 0, 0};
+  double best = 1e300;
+  for (uint32_t p = 0; p < holed.mesh.pointCount(); ++p) {
+    const std::array<double, 3> q = pointOf(holed.mesh, p);
+    const double d = std::hypot(q[0] - inside[0], q[1] - inside[1], q[2] - inside[2]);
+    if (d < best) {
+      best = d;
+      eye = q;
+    }
+  }
+  checkView(holed, "eye on a vertex inside the slab", makeCamera(eye, {0.2, 0.9, 0.1}, {0, 0, 1}, false, 60, 48, 48), kTf);
 }
 
 TEST(RenderStream, BadTetrahedra) {
