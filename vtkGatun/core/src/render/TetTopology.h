@@ -51,7 +51,7 @@ struct TetEdges {
   TetEdges(const ViewFrame& view, const uint32_t v[4], const double (*p)[3]) {
     for (int k = 0; k < 6; ++k) {
       const int i = kEdge[k][0], j = kEdge[k][1];
-      const bool flip = v[i] > v[j];
+      const bool flip = !(v[i] < v[j]); // as orientedSide(): equal ids (a repeated vertex) count as reversed
       const EdgeLine e = flip ? view.edge(p[j], p[i]) : view.edge(p[i], p[j]);
       const double sign = flip ? -1.0 : 1.0;
       a[k] = sign * e.a;
