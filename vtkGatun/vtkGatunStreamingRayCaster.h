@@ -127,7 +127,7 @@ public:
   ///@{
   /**
    * Most memory, in MiB, for the rays in flight (default 64; 0: no bound). The rays of the whole
-   * image are set up before the first tetrahedron, 64 bytes per ray end; when they would need
+   * image are set up before the first tetrahedron, 48 bytes per ray end; when they would need
    * more, the image is rendered in slabs of rows, one pass over the data each, so the memory
    * stops growing with the image size (at the price of decoding once per slab).
    */

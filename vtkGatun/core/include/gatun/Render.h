@@ -94,7 +94,7 @@ struct RenderOptions {
   std::function<bool(double)> progress;
   /// Also fill this with the per-segment colours (nullptr: only the composited image).
   SegmentImage* segments = nullptr;
-  /// Upper bound on the memory of the rays in flight (64 bytes per ray end, all of an image's
+  /// Upper bound on the memory of the rays in flight (48 bytes per ray end, all of an image's
   /// set up before the first tetrahedron): when the image needs more, renderFile renders it in
   /// slabs of rows, one pass over the file each, so the engine's memory stops growing with the
   /// image. 0: no bound. renderStream (one stream, read once) always renders in one pass.
