@@ -85,11 +85,16 @@ struct TetEdges {
 #endif
     return signs;
   }
-  /// Face k's sides (a, b), (b, c), (c, a) among sd.
-  static void faceSides(int k, const double sd[6], double& sab, double& sbc, double& sca) {
-    sab = kFaceSign[k][0] * sd[kFaceEdge[k][0]];
-    sbc = kFaceSign[k][1] * sd[kFaceEdge[k][1]];
-    sca = kFaceSign[k][2] * sd[kFaceEdge[k][2]];
+  /// Where the ray with sides sd crosses face k (a, b, c): the weights of a, b and c,
+  /// side(b, c) : side(c, a) : side(a, b) (CameraSpace.h), with one division, not three.
+  static void faceWeights(int k, const double sd[6], double w[3]) {
+    const double sab = kFaceSign[k][0] * sd[kFaceEdge[k][0]];
+    const double sbc = kFaceSign[k][1] * sd[kFaceEdge[k][1]];
+    const double sca = kFaceSign[k][2] * sd[kFaceEdge[k][2]];
+    const double inv = 1.0 / (sab + sbc + sca);
+    w[0] = sbc * inv;
+    w[1] = sca * inv;
+    w[2] = sab * inv;
   }
 };
 

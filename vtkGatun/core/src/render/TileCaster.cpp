@@ -325,13 +325,10 @@ void TileCaster::endAttached(uint32_t fid) {
 bool TileCaster::exitFace(const TetShape& g, const tet::TetEdges& e, double x, double y, unsigned entry, int dir,
                           int& best, double bw[3], double sd[6]) const {
   const unsigned crossed = tet::kCrossing.mask[e.sides(x, y, sd)] & ~entry;
-  double sab, sbc, sca;
   if (crossed != 0 && (crossed & (crossed - 1)) == 0) {
     // With consistent sides the line crosses two faces: the one it came through and this one.
     best = __builtin_ctz(crossed);
-    tet::TetEdges::faceSides(best, sd, sab, sbc, sca);
-    const double inv = 1.0 / (sab + sbc + sca); // one division, not three: this runs per ray step
-    bw[0] = sbc * inv; bw[1] = sca * inv; bw[2] = sab * inv;
+    tet::TetEdges::faceWeights(best, sd, bw);
     return true;
   }
   // Otherwise (inconsistent sides, in a degenerate configuration) the nearest crossed face in
@@ -340,9 +337,8 @@ bool TileCaster::exitFace(const TetShape& g, const tet::TetEdges& e, double x, d
   double bestZ = 0;
   for (int k = 0; k < 4; ++k) {
     if (!((crossed >> k) & 1)) continue;
-    tet::TetEdges::faceSides(k, sd, sab, sbc, sca);
-    const double inv = 1.0 / (sab + sbc + sca);
-    const double w[3] = {sbc * inv, sca * inv, sab * inv};
+    double w[3];
+    tet::TetEdges::faceWeights(k, sd, w);
     const double z = w[0] * g.c[kFace[k][0]][2] + w[1] * g.c[kFace[k][1]][2] + w[2] * g.c[kFace[k][2]][2];
     if (best < 0 || (dir > 0 ? z < bestZ : z > bestZ)) {
       best = k;
@@ -397,15 +393,15 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const tet::TetEdges& e, unsig
 
 /// The scalar where a ray with sides sd crosses face k of g, which it crosses.
 double TileCaster::scalarAt(const TetShape& g, const double sd[6], int k) const {
-  double sab, sbc, sca;
-  tet::TetEdges::faceSides(k, sd, sab, sbc, sca);
-  const double inv = 1.0 / (sab + sbc + sca);
+  double w[3];
+  tet::TetEdges::faceWeights(k, sd, w);
   const int* fv = kFace[k];
-  return (sbc * inv) * g.s[fv[0]] + (sca * inv) * g.s[fv[1]] + (sab * inv) * g.s[fv[2]];
+  return w[0] * g.s[fv[0]] + w[1] * g.s[fv[1]] + w[2] * g.s[fv[2]];
 }
 
-void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid, const tet::TetEdges& e, unsigned frontEntry,
-                      unsigned backEntry) {
+/// Front walker fr and back walker br of one pixel, in tetrahedron tid by faces frontFace and
+/// backFace: the piece between them ends their run.
+void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid, const tet::TetEdges& e, int frontFace, int backFace) {
   SubRay& f = Rays[fr];
   SubRay& b = Rays[br];
   if (b.t > f.t) {
@@ -414,8 +410,8 @@ void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid, const tet::TetEdge
     if (!X.cellData) { // where each entered: both on the same pixel ray, so the same sides
       double sd[6];
       e.sides(X.view.X(f.i()), X.view.Y(f.j()), sd);
-      sf = scalarAt(g, sd, __builtin_ctz(frontEntry));
-      sb = scalarAt(g, sd, __builtin_ctz(backEntry));
+      sf = scalarAt(g, sd, frontFace);
+      sb = scalarAt(g, sd, backFace);
     }
     deliver(fr, 1, sf, sb, f.t, b.t);
   }
@@ -515,8 +511,8 @@ void TileCaster::process(uint32_t tid) {
     if (p.stamp == Stamp) {
       const uint32_t o = taken[p.ray]; // (the slot in `taken`, for its entry face)
       if (!Rays[o].done() && Rays[o].dir() != Rays[r].dir()) {
-        const unsigned re = 1u << TakenFace[n], oe = 1u << TakenFace[p.ray];
-        Rays[r].dir() > 0 ? meet(r, o, tid, e, re, oe) : meet(o, r, tid, e, oe, re);
+        const int rf = TakenFace[n], of = TakenFace[p.ray];
+        Rays[r].dir() > 0 ? meet(r, o, tid, e, rf, of) : meet(o, r, tid, e, of, rf);
         continue;
       }
     }

@@ -201,7 +201,7 @@ private:
   void attach(uint32_t ray, uint32_t face);
   void addWalker(const SubRay& r, double t0); // a new walker, attached to r.face
   void advance(uint32_t ray, uint32_t tet, const tet::TetEdges& e, unsigned entry);
-  void meet(uint32_t front, uint32_t back, uint32_t tet, const tet::TetEdges& e, unsigned frontEntry, unsigned backEntry);
+  void meet(uint32_t front, uint32_t back, uint32_t tet, const tet::TetEdges& e, int frontFace, int backFace);
   double scalarAt(const TetShape& g, const double sd[6], int face) const;
   void finishRay(uint32_t ray);
   uint32_t bandPixel(const SubRay& r) const { return uint32_t(Band.local(r.j())) * uint32_t(X.view.width) + uint32_t(r.i()); }
@@ -226,7 +226,8 @@ private:
   PageArray<SubRay> Rays;
   PageArray<WalkerEnd> Ends;           // per walker
   PageArray<uint32_t> RayNext;         // per walker: the next one attached to the same face
-  /// Per band pixel: which walker the tetrahedron being processed (Stamp) took.
+  /// Per band pixel: the slot in Taken of the walker the tetrahedron being processed (Stamp)
+  /// took there.
   struct PixelTaken {
     uint32_t stamp, ray;
   };
