@@ -65,10 +65,9 @@ public:
   /// unbounded), clipped to the image and to rows [rowLo, rowHi); false when there are none.
   bool pixelsOf(const double box[4], bool bounded, double margin, int rowLo, int rowHi, int& i0, int& i1, int& j0,
                 int& j1) const;
-  /// Where pixel (i, j)'s ray crosses triangle (ids, c) with scalars sv: ray parameter t and the
-  /// interpolated scalar s; false when it does not.
-  bool crossing(int i, int j, const uint32_t ids[3], const double* const c[3], const double sv[3], double& t,
-                double& s) const;
+  /// Where pixel (i, j)'s ray crosses triangle (ids, c): its ray parameter t; false when it does
+  /// not. (No scalar: a walker finds the scalar where it stands from the face it entered by.)
+  bool crossing(int i, int j, const uint32_t ids[3], const double* const c[3], double& t) const;
   /// Depth of a camera-space point with respect to the eye's plane (perspective), for telling
   /// points in front of the eye from points behind it.
   static double depth(const double c[3]) { return c[2]; }

@@ -83,12 +83,11 @@ double StreamingRayCaster::scalarOf(uint32_t v) const {
 template <typename Visit>
 void StreamingRayCaster::forEachCrossing(uint32_t face, int row0, int row1, Visit&& visit) const {
   const uint32_t* v = &Cur->boundaryFaces()[3 * size_t(face)];
-  double c[3][3], sv[3];
+  double c[3][3];
   for (int k = 0; k < 3; ++k) {
     double p[3];
     Cur->position(v[k], p);
     View.toCamera(p, c[k]);
-    sv[k] = Scalar.cellData ? 0.0 : scalarOf(v[k]); // cell values come with the tetrahedron
   }
   // Crossings are taken along the whole line of each pixel ray, behind its origin too, so that
   // every segment starts and ends on the boundary (see TileCaster::setup). Screen box: the
@@ -100,8 +99,8 @@ void StreamingRayCaster::forEachCrossing(uint32_t face, int row0, int row1, Visi
   const double* cc[3] = {c[0], c[1], c[2]};
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
-      double t, s;
-      if (View.crossing(i, j, v, cc, sv, t, s)) visit(Crossing{uint32_t(j) * uint32_t(Cam.width) + uint32_t(i), face, t, s});
+      double t;
+      if (View.crossing(i, j, v, cc, t)) visit(Crossing{uint32_t(j) * uint32_t(Cam.width) + uint32_t(i), face, t});
     }
 }
 

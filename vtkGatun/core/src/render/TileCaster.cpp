@@ -195,7 +195,6 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
   const int* fv = kFace[k];
   const uint32_t ids[3] = {t.v[fv[0]], t.v[fv[1]], t.v[fv[2]]};
   const double* c[3] = {t.c[fv[0]], t.c[fv[1]], t.c[fv[2]]};
-  const double sv[3] = {t.s[fv[0]], t.s[fv[1]], t.s[fv[2]]};
   // The face's normal towards the tetrahedron's fourth vertex: a ray enters the tetrahedron
   // going forward (dir +1) where its direction has a positive component along it.
   const double e1[3] = {c[1][0] - c[0][0], c[1][1] - c[0][1], c[1][2] - c[0][2]};
@@ -214,8 +213,7 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
     if (Band.local(j) < 0) continue; // another band's row
     for (int i = i0; i <= i1; ++i) {
       SubRay r;
-      double s; // (not kept: its first step finds it again)
-      if (!X.view.crossing(i, j, ids, c, sv, r.t, s)) continue;
+      if (!X.view.crossing(i, j, ids, c, r.t)) continue;
       const double along = X.view.parallel() ? nrm[2] : nrm[0] * X.view.X(i) + nrm[1] * X.view.Y(j) + nrm[2];
       if (along == 0) continue; // in the face's plane: the ray does not enter through it
       r.face = fid;

@@ -147,7 +147,7 @@ private:
 struct Crossing {
   uint32_t pixel;
   uint32_t face;
-  double t, s;
+  double t;
 };
 
 /// What the bands share, read-only while they run.
