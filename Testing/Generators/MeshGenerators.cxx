@@ -1,6 +1,7 @@
 #include "MeshGenerators.h"
 
 #include "GatunTestUtilities.h"
+#include "TetGenRun.h"
 #include "TetGenShapes.h"
 
 #include <vtkCellArray.h>
@@ -273,68 +274,44 @@ bool FileExists(const std::string& path)
 vtkSmartPointer<vtkUnstructuredGrid> RunTetGen(const std::string& workDir, const std::string& base,
   const std::string& poly, const std::string& switches, std::string* error)
 {
-  const std::string polyPath = workDir + "/" + base + ".poly";
+  gatun::testing::TetGenOutput out;
+  if (!gatun::testing::runTetGen(poly, switches, workDir, base, out, error))
   {
-    std::ofstream out(polyPath);
-    out << poly;
-    if (!out)
-    {
-      *error = "cannot write " + polyPath;
-      return nullptr;
-    }
-  }
-  const std::string vtkPath = workDir + "/" + base + ".1.vtk";
-  std::remove(vtkPath.c_str());
-  const std::string cmd = "tetgen -" + switches + "kQ '" + polyPath + "' > '" + workDir + "/" +
-    base + ".tetgen.log' 2>&1";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0 || !FileExists(vtkPath))
-  {
-    *error = "tetgen failed (" + cmd + ", exit " + std::to_string(rc) +
-      "); is the tetgen package installed?";
     return nullptr;
   }
-  std::string readError;
-  vtkSmartPointer<vtkUnstructuredGrid> raw = ReadGrid(vtkPath, &readError);
-  if (!raw)
-  {
-    *error = readError;
-    return nullptr;
-  }
-  // Keep TetGen's points and tetrahedra; attach our own arrays.
+  // TetGen's points and tetrahedra, with our own arrays.
   auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  g->SetPoints(raw->GetPoints());
-  g->Allocate(raw->GetNumberOfCells());
-  vtkNew<vtkDoubleArray> volume;
-  volume->SetName("volume");
-  for (vtkIdType c = 0; c < raw->GetNumberOfCells(); ++c)
-  {
-    if (raw->GetCellType(c) != VTK_TETRA)
-    {
-      *error = "tetgen output holds a non-tetrahedral cell";
-      return nullptr;
-    }
-    vtkIdType npts;
-    const vtkIdType* pts;
-    raw->GetCells()->GetCellAtId(c, npts, pts);
-    g->InsertNextCell(VTK_TETRA, 4, pts);
-    double p[4][3];
-    for (int i = 0; i < 4; ++i)
-    {
-      raw->GetPoint(pts[i], p[i]);
-    }
-    volume->InsertNextValue(TetVolume(p[0], p[1], p[2], p[3]));
-  }
+  vtkNew<vtkPoints> points;
+  points->SetDataType(VTK_DOUBLE);
+  const vtkIdType np = static_cast<vtkIdType>(out.xyz.size() / 3);
+  points->SetNumberOfPoints(np);
   vtkNew<vtkFloatArray> rho;
   rho->SetName("density");
   vtkNew<vtkDoubleArray> potential;
   potential->SetName("potential");
-  for (vtkIdType i = 0; i < raw->GetNumberOfPoints(); ++i)
+  for (vtkIdType i = 0; i < np; ++i)
   {
-    double p[3];
-    raw->GetPoint(i, p);
+    const double* p = &out.xyz[3 * static_cast<size_t>(i)];
+    points->SetPoint(i, p);
     rho->InsertNextValue(static_cast<float>(Density(p[0], p[1], p[2])));
     potential->InsertNextValue(p[0] * p[1] - std::exp(-p[2]));
+  }
+  g->SetPoints(points);
+  const vtkIdType nt = static_cast<vtkIdType>(out.tets.size() / 4);
+  g->Allocate(nt);
+  vtkNew<vtkDoubleArray> volume;
+  volume->SetName("volume");
+  for (vtkIdType c = 0; c < nt; ++c)
+  {
+    vtkIdType pts[4];
+    double p[4][3];
+    for (int i = 0; i < 4; ++i)
+    {
+      pts[i] = out.tets[4 * static_cast<size_t>(c) + static_cast<size_t>(i)];
+      points->GetPoint(pts[i], p[i]);
+    }
+    g->InsertNextCell(VTK_TETRA, 4, pts);
+    volume->InsertNextValue(TetVolume(p[0], p[1], p[2], p[3]));
   }
   g->GetPointData()->AddArray(rho);
   g->GetPointData()->AddArray(potential);

@@ -1,11 +1,10 @@
 #include "RenderMeshes.h"
+#include "TetGenRun.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace gatun {
@@ -407,70 +406,16 @@ TransferFunction testTransferFunction(double unitDistance) {
   return tf;
 }
 
-namespace {
-
-/// The numbers of a TetGen output file, comments ('#' to the end of a line) left out.
-std::vector<double> readNumbers(const std::string& path, bool& ok) {
-  std::ifstream in(path);
-  ok = bool(in);
-  std::vector<double> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream words(line.substr(0, line.find('#')));
-    double v;
-    while (words >> v) out.push_back(v);
-  }
-  return out;
-}
-
-} // namespace
-
 Mesh tetgenMesh(const std::string& poly, const std::string& switches, double scale, const std::string& workDir,
                 const std::string& name, std::string* error) {
-  const std::string base = workDir + "/" + name;
-  {
-    std::ofstream out(base + ".poly");
-    out << poly;
-    if (!out) {
-      *error = "cannot write " + base + ".poly";
-      return Mesh{};
-    }
-  }
-  const std::string cmd = "tetgen -" + switches + "Q '" + base + ".poly' > '" + base + ".log' 2>&1";
-  if (std::system(cmd.c_str()) != 0) {
-    *error = "'" + cmd + "' failed: is the tetgen package installed?";
-    return Mesh{};
-  }
-  bool okNodes = false, okEles = false;
-  const std::vector<double> nodes = readNumbers(base + ".1.node", okNodes), eles = readNumbers(base + ".1.ele", okEles);
-  // .node: count, dimension, attributes, markers; then per point its index, x, y, z, the rest.
-  // .ele: count, nodes per tetrahedron, attributes; then per tetrahedron its index and nodes.
-  if (!okNodes || !okEles || nodes.size() < 4 || eles.size() < 3 || nodes[1] != 3 || eles[1] != 4) {
-    *error = "unexpected tetgen output in " + base + ".1.node / .1.ele";
-    return Mesh{};
-  }
-  const size_t np = size_t(nodes[0]), perNode = 4 + size_t(nodes[2]) + size_t(nodes[3]);
-  const size_t nt = size_t(eles[0]), perEle = 5 + size_t(eles[2]);
-  if (nodes.size() != 4 + np * perNode || eles.size() != 3 + nt * perEle || np == 0) {
-    *error = "truncated tetgen output in " + base;
-    return Mesh{};
-  }
-  const double first = nodes[4]; // the first index, 0 or 1 (that of the .poly)
+  TetGenOutput out;
+  if (!runTetGen(poly, switches, workDir, name, out, error)) return Mesh{};
   Mesh m;
   m.points.name = "Points";
   m.points.type = ScalarType::Float64;
   m.points.components = 3;
-  for (size_t p = 0; p < np; ++p)
-    for (int k = 0; k < 3; ++k) pushDouble(m.points, scale * nodes[4 + p * perNode + 1 + size_t(k)]);
-  for (size_t t = 0; t < nt; ++t)
-    for (int k = 0; k < 4; ++k) {
-      const double v = eles[3 + t * perEle + 1 + size_t(k)] - first;
-      if (!(v >= 0 && v < double(np))) {
-        *error = "tetrahedron with a vertex out of range in " + base + ".1.ele";
-        return Mesh{};
-      }
-      m.tets.push_back(uint32_t(v));
-    }
+  for (double x : out.xyz) pushDouble(m.points, scale * x);
+  m.tets = std::move(out.tets);
   addPointScalar(m, "s", smoothField);
   addCellScalar(m, "c", smoothField);
   return m;

@@ -100,9 +100,8 @@ double smoothField(double x, double y, double z);
 /// nodes (0.15, 0.3, 0.62, 0.8), opacity from 0 to 0.9, unitDistance as given.
 TransferFunction testTransferFunction(double unitDistance = 0.25);
 
-/// (f) TetGen's quality mesh of a piecewise linear complex (TetGenShapes.h): `tetgen -<switches>Q`
-/// run in workDir on name.poly, its .node / .ele output read back, every coordinate times
-/// `scale`; point array "s" and cell array "c" smooth. Empty, with *error set, when tetgen is
+/// (f) TetGen's quality mesh of a piecewise linear complex (TetGenShapes.h), from runTetGen
+/// (TetGenRun.h) with `switches` in workDir, every coordinate times `scale`; point array "s" and cell array "c" smooth. Empty, with *error set, when tetgen is
 /// missing or its output does not parse.
 Mesh tetgenMesh(const std::string& poly, const std::string& switches, double scale, const std::string& workDir,
                 const std::string& name, std::string* error);
