@@ -12,7 +12,11 @@
 #
 # Starts an Xvfb of its own (the server renders, the client shows the image) with -displayfd,
 # which picks a display number nobody uses: xvfb-run -a can pick one that another Xvfb on the
-# machine already serves, and the MPI ranks then die with "bad X server connection". Needs
+# machine already serves, and the MPI ranks then die with "bad X server connection". The Xvfb
+# runs with -noreset: by default it resets when its last client disconnects, and a client
+# connecting during the reset is refused with the same "bad X server connection". Here one
+# pvbatch ends and the next processes connect at once; with two ranks under load that failed 2
+# of 15 runs of the mpiexec pvbatch step (session 7), with -noreset 0 of 35. Needs
 # PYTHONPATH with ParaView's Python modules. Every process has a timeout; the server and the
 # Xvfb are killed on exit.
 set -euo pipefail
@@ -24,9 +28,10 @@ pvbatch=$1 pvserver=$2 mpiexec=$3 plugin=$4 ranks=$5 scratch=$6 pieces=${7:-1}
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$scratch"
 
-# One retry, only when an X client could not connect to our Xvfb ("bad X server connection"):
-# on a machine shared with other jobs their X servers can take over a display number
-# (abstract X sockets are per network namespace, lock files per /tmp). Nothing else is retried.
+# One retry, only when an X client could not connect to our Xvfb ("bad X server connection"),
+# should it still happen with -noreset: on a machine shared with other jobs their X servers
+# could take over a display number (abstract X sockets are per network namespace, lock files
+# per /tmp). Nothing else is retried.
 if [ -z "${GATUN_CS_ATTEMPT:-}" ]; then
   for attempt in 1 2; do
     rc=0
@@ -63,7 +68,7 @@ fail() {
 # 0. The X server.
 command -v Xvfb > /dev/null || fail "Xvfb not found (package xvfb)"
 exec 3> "$scratch/display"
-timeout 600 Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp > "$scratch/xvfb.log" 2>&1 &
+timeout 600 Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp -noreset > "$scratch/xvfb.log" 2>&1 &
 xvfb_pid=$!
 exec 3>&-
 for _ in $(seq 1 40); do
