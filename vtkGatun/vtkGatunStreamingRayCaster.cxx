@@ -46,8 +46,12 @@
 
 namespace
 {
-// Functions that are not piecewise linear in RGB are sampled at this many points.
-constexpr int kTransferSamples = 1024;
+// Functions that are not piecewise linear in RGB are sampled at this many points (and at their
+// nodes), then thinned to the fewest samples whose linear interpolant stays within
+// kTransferTolerance of all of them: a hundredth of an 8-bit level of colour or opacity (a
+// tenth left 2 levels in the test image of an HSV map with sharp opacity; "colormaps" check).
+constexpr int kTransferSamples = 4096;
+constexpr double kTransferTolerance = 0.01 / 255;
 
 void Normalize(double v[3])
 {
@@ -78,22 +82,54 @@ void AddUnclampedEnds(std::vector<double>& xs, std::vector<Y>& ys, const Y& zero
 }
 
 
-// A transfer function that is not piecewise linear in RGB between its nodes (HSV/Lab colour
-// space, midpoints, sharpness, range colours) is re-sampled at kTransferSamples points instead.
+// A transfer function that is not piecewise linear in RGB between its nodes (HSV/Lab/diverging
+// colour space, midpoints, sharpness, range colours) is re-sampled instead: densely, then thinned
+// (gatun::thinSamples). Dense nodes cost the exact integrator a split of every ray piece at each
+// node it crosses: ParaView's default map (Cool to Warm, diverging) at 1024 nodes made renders
+// about four times slower.
+inline const double* ValuesOf(const double& v)
+{
+  return &v;
+}
+inline const double* ValuesOf(const std::array<double, 3>& v)
+{
+  return v.data();
+}
+inline int ChannelsOf(const double&)
+{
+  return 1;
+}
+inline int ChannelsOf(const std::array<double, 3>&)
+{
+  return 3;
+}
+
 template <typename Y, typename Eval>
 void Resample(double lo, double hi, std::vector<double>& xs, std::vector<Y>& ys, Eval&& eval)
 {
-  xs.clear();
-  ys.clear();
+  std::vector<double> dense;
   for (int i = 0; i < kTransferSamples; ++i)
   {
-    const double x = lo + (hi - lo) * i / (kTransferSamples - 1);
-    if (!xs.empty() && !(x > xs.back()))
-    {
-      continue;
-    }
-    xs.push_back(x);
-    ys.push_back(eval(x));
+    dense.push_back(lo + (hi - lo) * i / (kTransferSamples - 1));
+  }
+  dense.insert(dense.end(), xs.begin(), xs.end()); // the nodes themselves: kinks lie there
+  std::sort(dense.begin(), dense.end());
+  dense.erase(std::unique(dense.begin(), dense.end()), dense.end());
+  std::vector<Y> values;
+  std::vector<double> flat;
+  for (double x : dense)
+  {
+    values.push_back(eval(x));
+    const double* v = ValuesOf(values.back());
+    flat.insert(flat.end(), v, v + ChannelsOf(values.back()));
+  }
+  const int channels = values.empty() ? 1 : ChannelsOf(values.front());
+  xs.clear();
+  ys.clear();
+  for (size_t k : gatun::thinSamples(dense, flat, channels, kTransferTolerance))
+  {
+    xs.push_back(dense[k]);
+    ys.push_back(values[k]);
   }
 }
 

@@ -464,6 +464,70 @@ int CheckImage()
   return CheckFailures() ? 1 : 0;
 }
 
+// Transfer functions that VTK evaluates non-linearly between their nodes (diverging and HSV
+// colour, opacity midpoints and sharpness) are sampled and thinned by the mapper. Each must give
+// the image of the same functions sampled at 8192 points into plain linear ones, to an 8-bit
+// level; and the thinned ones must render faster (printed, not asserted: fewer nodes to split at).
+int CheckColorMaps()
+{
+  auto grid = TestGrid();
+  const double lo = kNodes[0], hi = kNodes[3];
+  struct Case
+  {
+    const char* name;
+    int space; // VTK_CTF_*
+    bool curvedOpacity;
+  };
+  const Case cases[] = { { "diverging (ParaView's Cool to Warm)", VTK_CTF_DIVERGING, false },
+    { "HSV colour, opacity with midpoints and sharpness", VTK_CTF_HSV, true } };
+  for (const Case& c : cases)
+  {
+    vtkNew<vtkColorTransferFunction> color;
+    color->SetColorSpace(c.space);
+    color->AddRGBPoint(lo, 0.231, 0.298, 0.753);
+    color->AddRGBPoint(0.5 * (lo + hi), 0.865, 0.865, 0.865);
+    color->AddRGBPoint(hi, 0.706, 0.016, 0.149);
+    vtkNew<vtkPiecewiseFunction> opacity;
+    opacity->AddPoint(lo, 0.0, c.curvedOpacity ? 0.3 : 0.5, c.curvedOpacity ? 0.6 : 0.0);
+    opacity->AddPoint(0.5 * (lo + hi), 0.5, c.curvedOpacity ? 0.7 : 0.5, c.curvedOpacity ? 0.2 : 0.0);
+    opacity->AddPoint(hi, 0.8);
+    // The reference: both functions sampled densely into linear RGB and linear opacity.
+    vtkNew<vtkColorTransferFunction> denseColor;
+    vtkNew<vtkPiecewiseFunction> denseOpacity;
+    const int n = 8192;
+    for (int i = 0; i < n; ++i)
+    {
+      const double x = lo + (hi - lo) * i / (n - 1);
+      double rgb[3];
+      color->GetColor(x, rgb);
+      denseColor->AddRGBPoint(x, rgb[0], rgb[1], rgb[2]);
+      denseOpacity->AddPoint(x, opacity->GetValue(x));
+    }
+    RGBImage images[2];
+    double seconds[2];
+    for (int k = 0; k < 2; ++k)
+    {
+      vtkNew<vtkGatunStreamingRayCaster> mapper;
+      mapper->SetInputData(grid);
+      Scene scene(mapper);
+      scene.Property->SetColor(k == 0 ? color.Get() : denseColor.Get());
+      scene.Property->SetScalarOpacity(k == 0 ? opacity.Get() : denseOpacity.Get());
+      scene.ObliqueCamera();
+      scene.Window->Render(); // encodes the input
+      scene.Window->Render();
+      seconds[k] = mapper->GetTotalSeconds();
+      images[k] = Capture(scene.Window);
+      Check(mapper->GetLastRenderSucceeded() == 1, std::string(c.name) + ": the render succeeded");
+    }
+    const Difference d = Compare(images[0], images[1], 1);
+    std::cout << "  " << c.name << ": thinned " << seconds[0] << " s, 8192 linear nodes "
+              << seconds[1] << " s; max " << d.Max << "/255, RMS " << d.Rms * 255 << "/255\n";
+    Check(d.Max <= 1 && d.Rms <= 0.25 / 255,
+      std::string(c.name) + ": the thinned functions give the densely sampled ones' image");
+  }
+  return CheckFailures() ? 1 : 0;
+}
+
 // Image sample distance: a smaller cast stretched over the viewport, and the automatic choice
 // from the time the renderer allocates (interactive renders cast fewer rays, still ones 1:1).
 int CheckSampling()
@@ -1146,7 +1210,7 @@ int main(int argc, char* argv[])
   }
   if (Temp.empty())
   {
-    std::cerr << "usage: TestGatunStreamingRayCaster image|engine|vtk|depth|sampling|file|errors|cli "
+    std::cerr << "usage: TestGatunStreamingRayCaster image|engine|vtk|depth|sampling|colormaps|file|errors|cli "
                  "--temp DIR [--gatun PATH] [--save]\n";
     return 1;
   }
@@ -1163,6 +1227,8 @@ int main(int argc, char* argv[])
     rc = CheckDepth();
   else if (check == "sampling")
     rc = CheckSampling();
+  else if (check == "colormaps")
+    rc = CheckColorMaps();
   else if (check == "file")
     rc = CheckFile();
   else if (check == "errors")

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 using namespace gatun;
 
@@ -167,4 +169,69 @@ TEST(Optics, SplittingAPieceChangesNothing) {
   back.under(integrateExact(tf, 0.1, 0.5, 1.0));
   EXPECT_NEAR(whole.b, back.b, 1e-12);
   EXPECT_NEAR(whole.a, back.a, 1e-12);
+}
+
+namespace {
+// The largest distance, over every sample and channel, between the samples and the linear
+// interpolant of the kept ones.
+double thinningError(const std::vector<double>& x, const std::vector<double>& y, int channels,
+                     const std::vector<size_t>& keep) {
+  double worst = 0;
+  for (size_t k = 0; k + 1 < keep.size(); ++k)
+    for (size_t i = keep[k]; i <= keep[k + 1]; ++i) {
+      const size_t a = keep[k], b = keep[k + 1];
+      const double w = (x[i] - x[a]) / (x[b] - x[a]);
+      for (int c = 0; c < channels; ++c) {
+        const double ya = y[a * size_t(channels) + size_t(c)], yb = y[b * size_t(channels) + size_t(c)];
+        worst = std::max(worst, std::abs(ya + (yb - ya) * w - y[i * size_t(channels) + size_t(c)]));
+      }
+    }
+  return worst;
+}
+} // namespace
+
+TEST(TransferFunctionThinning, KeepsExactlyTheKinksOfAPiecewiseLinearFunction) {
+  // Dense samples of a function linear between x = 0, 0.3, 0.55, 1 (its kinks on samples).
+  std::vector<double> x, y;
+  for (int i = 0; i <= 100; ++i) {
+    const double s = i / 100.0;
+    x.push_back(s);
+    y.push_back(s < 0.3 ? 2 * s : s < 0.55 ? 0.6 - 1.5 * (s - 0.3) : 0.225 + 0.5 * (s - 0.55));
+  }
+  const std::vector<size_t> keep = thinSamples(x, y, 1, 1e-9);
+  EXPECT_EQ(keep, (std::vector<size_t>{0, 30, 55, 100}));
+}
+
+TEST(TransferFunctionThinning, SmoothColoursStayWithinTheTolerance) {
+  // Three smooth channels (curved like a diverging colour map), densely sampled.
+  std::vector<double> x, y;
+  const int n = 4096;
+  for (int i = 0; i < n; ++i) {
+    const double s = double(i) / (n - 1);
+    x.push_back(s);
+    y.push_back(0.5 + 0.4 * std::sin(3 * s));
+    y.push_back(std::exp(-8 * (s - 0.5) * (s - 0.5)));
+    y.push_back(0.2 + 0.6 * s * s);
+  }
+  size_t previous = 0;
+  for (double tol : {1e-2, 1e-3, 0.1 / 255, 1e-5}) {
+    const std::vector<size_t> keep = thinSamples(x, y, 3, tol);
+    ASSERT_GE(keep.size(), 2u);
+    EXPECT_EQ(keep.front(), 0u);
+    EXPECT_EQ(keep.back(), size_t(n - 1));
+    EXPECT_LE(thinningError(x, y, 3, keep), tol) << tol;
+    EXPECT_LT(keep.size(), size_t(n / 10)) << tol; // the point of it
+    EXPECT_GE(keep.size(), previous) << tol;       // tighter: never fewer
+    previous = keep.size();
+  }
+}
+
+TEST(TransferFunctionThinning, DegenerateInputs) {
+  EXPECT_TRUE(thinSamples({}, {}, 1, 1e-3).empty());
+  EXPECT_EQ(thinSamples({0.5}, {1.0}, 1, 1e-3), (std::vector<size_t>{0}));
+  EXPECT_EQ(thinSamples({0, 1}, {0, 1}, 1, 1e-3), (std::vector<size_t>{0, 1}));
+  EXPECT_TRUE(thinSamples({0, 1}, {0, 1, 2}, 1, 1e-3).empty()); // y of the wrong size
+  // A NaN sample never lies on a chord: it is kept, with its neighbours.
+  const std::vector<size_t> keep = thinSamples({0, 1, 2, 3, 4}, {0, 1, std::nan(""), 3, 4}, 1, 1e-3);
+  EXPECT_EQ(keep, (std::vector<size_t>{0, 1, 2, 3, 4}));
 }

@@ -52,6 +52,15 @@ struct TransferFunction {
   bool transparentOver(double lo, double hi) const;
 };
 
+/// Indices of the fewest of the samples (x[i], y[i * channels .. + channels)), x increasing,
+/// whose piecewise-linear interpolant is within `tolerance` of every sample in every channel,
+/// found greedily from the first; the first and the last are always kept. For transfer
+/// functions that VTK evaluates non-linearly between nodes (HSV, Lab or diverging colour,
+/// midpoints, sharpness): sampled densely, then thinned, since the exact integrator splits
+/// every ray piece at every node it crosses.
+std::vector<size_t> thinSamples(const std::vector<double>& x, const std::vector<double>& y, int channels,
+                                double tolerance);
+
 enum class Integrator : uint8_t {
   Exact = 0,  // exact integral of a linear scalar through each piece, split at every colour and
               // opacity node, with a cancellation-free closed form (default)

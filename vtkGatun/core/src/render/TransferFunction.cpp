@@ -2,6 +2,7 @@
 #include "gatun/Render.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace gatun {
 namespace {
@@ -35,6 +36,40 @@ bool TransferFunction::transparentOver(double lo, double hi) const {
   for (size_t k = 0; k < opacityX.size(); ++k)
     if (opacityX[k] > lo && opacityX[k] < hi && opacity[k] != 0.0) return false;
   return true;
+}
+
+namespace {
+/// Whether every sample strictly between a and b lies within `tolerance` of the chord (a, b).
+bool chordFits(const std::vector<double>& x, const std::vector<double>& y, int channels, double tolerance, size_t a,
+               size_t b) {
+  const double span = x[b] - x[a];
+  for (size_t i = a + 1; i < b; ++i) {
+    const double w = span > 0 ? (x[i] - x[a]) / span : 0.0;
+    for (int c = 0; c < channels; ++c) {
+      const double ya = y[a * size_t(channels) + size_t(c)], yb = y[b * size_t(channels) + size_t(c)];
+      if (!(std::abs(ya + (yb - ya) * w - y[i * size_t(channels) + size_t(c)]) <= tolerance)) return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+std::vector<size_t> thinSamples(const std::vector<double>& x, const std::vector<double>& y, int channels,
+                                double tolerance) {
+  std::vector<size_t> keep;
+  const size_t n = x.size();
+  if (n == 0 || channels <= 0 || y.size() != n * size_t(channels)) return keep;
+  keep.push_back(0);
+  size_t a = 0;
+  while (a + 1 < n) {
+    // Extended while the chord fits: stopping at the first chord that does not (a longer one
+    // might fit again, rarely) keeps the work at the sum of the segments' squared lengths.
+    size_t b = a + 1;
+    while (b + 1 < n && chordFits(x, y, channels, tolerance, a, b + 1)) ++b;
+    keep.push_back(b);
+    a = b;
+  }
+  return keep;
 }
 
 } // namespace gatun
