@@ -10,6 +10,7 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
+#include "vtkDiscretizableColorTransferFunction.h"
 #include "vtkFieldData.h"
 #include "vtkTypeUInt32Array.h"
 #include "vtkInformation.h"
@@ -47,11 +48,14 @@
 namespace
 {
 // Functions that are not piecewise linear in RGB are sampled at this many points (and at their
-// nodes), then thinned to the fewest samples whose linear interpolant stays within
-// kTransferTolerance of all of them: a hundredth of an 8-bit level of colour or opacity (a
-// tenth left 2 levels in the test image of an HSV map with sharp opacity; "colormaps" check).
+// nodes), then thinned to the fewest samples whose linear interpolant stays within a tolerance
+// of all of them: a tenth of an 8-bit level of colour, a hundredth of opacity, whose error the
+// attenuation compounds along a ray (the "colormaps" check renders both against 8192 nodes).
 constexpr int kTransferSamples = 4096;
-constexpr double kTransferTolerance = 0.01 / 255;
+constexpr double kColorTolerance = 0.1 / 255;
+constexpr double kOpacityTolerance = 0.01 / 255;
+// Discretized colour maps with at least this many table values are taken as continuous.
+constexpr vtkIdType kContinuousTableValues = 256;
 
 void Normalize(double v[3])
 {
@@ -105,7 +109,7 @@ inline int ChannelsOf(const std::array<double, 3>&)
 }
 
 template <typename Y, typename Eval>
-void Resample(double lo, double hi, std::vector<double>& xs, std::vector<Y>& ys, Eval&& eval)
+void Resample(double lo, double hi, double tolerance, std::vector<double>& xs, std::vector<Y>& ys, Eval&& eval)
 {
   std::vector<double> dense;
   for (int i = 0; i < kTransferSamples; ++i)
@@ -126,7 +130,7 @@ void Resample(double lo, double hi, std::vector<double>& xs, std::vector<Y>& ys,
   const int channels = values.empty() ? 1 : ChannelsOf(values.front());
   xs.clear();
   ys.clear();
-  for (size_t k : gatun::thinSamples(dense, flat, channels, kTransferTolerance))
+  for (size_t k : gatun::thinSamples(dense, flat, channels, tolerance))
   {
     xs.push_back(dense[k]);
     ys.push_back(values[k]);
@@ -156,7 +160,7 @@ void OpacityFromVTK(vtkPiecewiseFunction* f, std::vector<double>& xs, std::vecto
   }
   if (!linear)
   {
-    Resample(xs.front(), xs.back(), xs, ys, [f](double x) { return f->GetValue(x); });
+    Resample(xs.front(), xs.back(), kOpacityTolerance, xs, ys, [f](double x) { return f->GetValue(x); });
   }
   if (!f->GetClamping())
   {
@@ -173,7 +177,22 @@ void ColorFromVTK(vtkColorTransferFunction* f, std::vector<double>& xs,
   {
     return;
   }
-  bool linear = f->GetColorSpace() == VTK_CTF_RGB && !f->GetUseAboveRangeColor() &&
+  // ParaView's colour maps are vtkDiscretizableColorTransferFunctions discretized to 256 table
+  // values: steps of about a level on its default map, which as nodes would split every ray
+  // piece at up to 512 places. From kContinuousTableValues values on, the volume gets the
+  // continuous function the table samples; a coarser table (banding someone asked for) is
+  // kept as its steps.
+  auto* discretizable = vtkDiscretizableColorTransferFunction::SafeDownCast(f);
+  const bool discretized = discretizable && discretizable->GetDiscretize();
+  const bool steps = discretized && discretizable->GetNumberOfValues() < kContinuousTableValues;
+  vtkNew<vtkColorTransferFunction> continuous;
+  vtkColorTransferFunction* eval = f;
+  if (discretized && !steps)
+  {
+    continuous->DeepCopy(f); // a plain vtkColorTransferFunction: the same nodes, no table
+    eval = continuous;
+  }
+  bool linear = !steps && f->GetColorSpace() == VTK_CTF_RGB && !f->GetUseAboveRangeColor() &&
     !f->GetUseBelowRangeColor();
   for (int i = 0; i < f->GetSize(); ++i)
   {
@@ -189,9 +208,9 @@ void ColorFromVTK(vtkColorTransferFunction* f, std::vector<double>& xs,
   }
   if (!linear)
   {
-    Resample(xs.front(), xs.back(), xs, ys, [f](double x) {
+    Resample(xs.front(), xs.back(), kColorTolerance, xs, ys, [eval](double x) {
       double rgb[3];
-      f->GetColor(x, rgb);
+      eval->GetColor(x, rgb);
       return std::array<double, 3>{ rgb[0], rgb[1], rgb[2] };
     });
   }

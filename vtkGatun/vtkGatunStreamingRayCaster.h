@@ -35,9 +35,9 @@
  * ScalarOpacityUnitDistance, emission = colour x attenuation. Functions that are not piecewise
  * linear in RGB (another colour space such as ParaView's default diverging map, midpoints or
  * sharpness away from 0.5 / 0) are sampled at 4096 points over their range and at their nodes,
- * then thinned to the fewest samples whose linear interpolant stays within 1/100 of an 8-bit
- * level of all of them (about 160 for Cool to Warm): the exact integrator splits a piece at
- * every node it crosses, so dense nodes cost time. Integrator: Exact (default: the closed-form integral
+ * then thinned to the fewest samples whose linear interpolant stays within 1/10 of an 8-bit
+ * level of colour and 1/100 of opacity of all of them (51 for Cool to Warm): the exact
+ * integrator splits a piece at every node it crosses, so dense nodes cost time. Integrator: Exact (default: the closed-form integral
  * of each piece, split at every node) or Sampled (unit-distance sampling at SampleDistance).
  *
  * Opaque geometry drawn before the volume is respected: when UseDepthBuffer is on (default) and

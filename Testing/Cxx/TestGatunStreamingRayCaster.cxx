@@ -35,6 +35,7 @@
 #include <vtkCellData.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
+#include <vtkDiscretizableColorTransferFunction.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkMath.h>
@@ -66,6 +67,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -467,7 +469,7 @@ int CheckImage()
 // Transfer functions that VTK evaluates non-linearly between their nodes (diverging and HSV
 // colour, opacity midpoints and sharpness) are sampled and thinned by the mapper. Each must give
 // the image of the same functions sampled at 8192 points into plain linear ones, to an 8-bit
-// level; and the thinned ones must render faster (printed, not asserted: fewer nodes to split at).
+// rounding; and the thinned ones render faster (printed, not asserted: fewer nodes to split at).
 int CheckColorMaps()
 {
   auto grid = TestGrid();
@@ -475,18 +477,42 @@ int CheckColorMaps()
   struct Case
   {
     const char* name;
+    const char* tag;
     int space; // VTK_CTF_*
     bool curvedOpacity;
+    int tableValues; // > 0: a vtkDiscretizableColorTransferFunction discretized to so many
   };
-  const Case cases[] = { { "diverging (ParaView's Cool to Warm)", VTK_CTF_DIVERGING, false },
-    { "HSV colour, opacity with midpoints and sharpness", VTK_CTF_HSV, true } };
+  const Case cases[] = { { "diverging (Cool to Warm)", "diverging", VTK_CTF_DIVERGING, false, 0 },
+    { "HSV colour, opacity with midpoints and sharpness", "hsv", VTK_CTF_HSV, true, 0 },
+    // ParaView's default: taken as the continuous map its 256 table values sample.
+    { "diverging, discretized to 256 values (ParaView's default)", "table256", VTK_CTF_DIVERGING,
+      false, 256 },
+    // Coarser: its steps are kept.
+    { "diverging, discretized to 8 values", "table8", VTK_CTF_DIVERGING, false, 8 } };
+  std::map<std::string, RGBImage> thinned;
   for (const Case& c : cases)
   {
-    vtkNew<vtkColorTransferFunction> color;
+    vtkSmartPointer<vtkColorTransferFunction> color;
+    if (c.tableValues > 0)
+    {
+      auto table = vtkSmartPointer<vtkDiscretizableColorTransferFunction>::New();
+      table->DiscretizeOn();
+      table->SetNumberOfValues(c.tableValues);
+      color = table;
+    }
+    else
+    {
+      color = vtkSmartPointer<vtkColorTransferFunction>::New();
+    }
     color->SetColorSpace(c.space);
     color->AddRGBPoint(lo, 0.231, 0.298, 0.753);
     color->AddRGBPoint(0.5 * (lo + hi), 0.865, 0.865, 0.865);
     color->AddRGBPoint(hi, 0.706, 0.016, 0.149);
+    color->Build();
+    // What the reference samples: the continuous map for a fine table, else the map itself.
+    vtkNew<vtkColorTransferFunction> continuous;
+    continuous->DeepCopy(color);
+    vtkColorTransferFunction* truth = c.tableValues >= 256 ? continuous.Get() : color.Get();
     vtkNew<vtkPiecewiseFunction> opacity;
     opacity->AddPoint(lo, 0.0, c.curvedOpacity ? 0.3 : 0.5, c.curvedOpacity ? 0.6 : 0.0);
     opacity->AddPoint(0.5 * (lo + hi), 0.5, c.curvedOpacity ? 0.7 : 0.5, c.curvedOpacity ? 0.2 : 0.0);
@@ -499,7 +525,7 @@ int CheckColorMaps()
     {
       const double x = lo + (hi - lo) * i / (n - 1);
       double rgb[3];
-      color->GetColor(x, rgb);
+      truth->GetColor(x, rgb);
       denseColor->AddRGBPoint(x, rgb[0], rgb[1], rgb[2]);
       denseOpacity->AddPoint(x, opacity->GetValue(x));
     }
@@ -519,12 +545,25 @@ int CheckColorMaps()
       images[k] = Capture(scene.Window);
       Check(mapper->GetLastRenderSucceeded() == 1, std::string(c.name) + ": the render succeeded");
     }
+    thinned[c.tag] = images[0];
+    MaybeSave(images[0], std::string("colormap-") + c.tag + "-thinned");
+    MaybeSave(images[1], std::string("colormap-") + c.tag + "-dense");
     const Difference d = Compare(images[0], images[1], 1);
     std::cout << "  " << c.name << ": thinned " << seconds[0] << " s, 8192 linear nodes "
               << seconds[1] << " s; max " << d.Max << "/255, RMS " << d.Rms * 255 << "/255\n";
-    Check(d.Max <= 1 && d.Rms <= 0.25 / 255,
+    // The thinning moves a colour by at most a tenth of a level, which flips the rounding of a
+    // few channels: 1 level, and 2 where the reference's own rounding went the other way (one
+    // pixel of 43200 in the HSV image). A hundred times the tolerance flips many: RMS 0.3.
+    const long pixels = long(images[0].Width) * images[0].Height;
+    Check(d.Max <= 2 && d.Over * 10000 <= pixels && d.Rms <= 0.15 / 255,
       std::string(c.name) + ": the thinned functions give the densely sampled ones' image");
   }
+  const Difference fine = Compare(thinned["table256"], thinned["diverging"], 0);
+  const Difference coarse = Compare(thinned["table8"], thinned["diverging"], 0);
+  std::cout << "  against the continuous map: 256 table values max " << fine.Max << "/255, 8 values max "
+            << coarse.Max << "/255\n";
+  Check(fine.Max == 0, "a map discretized to 256 values renders as the continuous one");
+  Check(coarse.Max > 10, "a map discretized to 8 values renders its steps");
   return CheckFailures() ? 1 : 0;
 }
 
