@@ -86,11 +86,7 @@ void AddUnclampedEnds(std::vector<double>& xs, std::vector<Y>& ys, const Y& zero
 }
 
 
-// A transfer function that is not piecewise linear in RGB between its nodes (HSV/Lab/diverging
-// colour space, midpoints, sharpness, range colours) is re-sampled instead: densely, then thinned
-// (gatun::thinSamples). Dense nodes cost the exact integrator a split of every ray piece at each
-// node it crosses: ParaView's default map (Cool to Warm, diverging) at 1024 nodes made renders
-// about four times slower.
+// The values of one sample of a transfer function (opacity, or RGB) as a flat row.
 inline const double* ValuesOf(const double& v)
 {
   return &v;
@@ -108,6 +104,11 @@ inline int ChannelsOf(const std::array<double, 3>&)
   return 3;
 }
 
+// A transfer function that is not piecewise linear in RGB between its nodes (HSV/Lab/diverging
+// colour space, midpoints, sharpness, range colours) is re-sampled instead: densely, then thinned
+// (gatun::thinSamples). Dense nodes cost the exact integrator a split of every ray piece at each
+// node it crosses: ParaView's default map (Cool to Warm, diverging) at 1024 uniform nodes made
+// its renders 3-4 times slower (with the discretization below).
 template <typename Y, typename Eval>
 void Resample(double lo, double hi, double tolerance, std::vector<double>& xs, std::vector<Y>& ys, Eval&& eval)
 {
@@ -187,7 +188,11 @@ void ColorFromVTK(vtkColorTransferFunction* f, std::vector<double>& xs,
   const bool steps = discretized && discretizable->GetNumberOfValues() < kContinuousTableValues;
   vtkNew<vtkColorTransferFunction> continuous;
   vtkColorTransferFunction* eval = f;
-  if (discretized && !steps)
+  if (steps)
+  {
+    discretizable->Build(); // its table, which GetColor reads, up to date (a no-op if it is)
+  }
+  else if (discretized)
   {
     continuous->DeepCopy(f); // a plain vtkColorTransferFunction: the same nodes, no table
     eval = continuous;
