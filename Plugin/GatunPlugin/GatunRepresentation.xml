@@ -118,6 +118,13 @@
         <SimpleIntInformationHelper />
         <Documentation>1 when the ray caster's last render drew an image.</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="GatunLastImageSampleDistance"
+                            command="GetGatunLastImageSampleDistance"
+                            information_only="1">
+        <SimpleDoubleInformationHelper />
+        <Documentation>The ray caster's last image sample distance: 1 for a ray per pixel,
+          more when AutoAdjustSampleDistances cast fewer rays to fit the allocated time.</Documentation>
+      </DoubleVectorProperty>
       <!-- End of GatunVolumeRepresentation -->
     </RepresentationProxy>
 
@@ -147,6 +154,7 @@
             <Property name="GatunRenderedFromFile" panel_visibility="never" />
             <Property name="GatunNumberOfEncodes" panel_visibility="never" />
             <Property name="GatunRenderSucceeded" panel_visibility="never" />
+            <Property name="GatunLastImageSampleDistance" panel_visibility="never" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator"
                                        mode="visibility"

@@ -130,6 +130,11 @@ int vtkGatunVolumeRepresentation::GetGatunLastRenderSucceeded()
   return this->GatunMapper->GetLastRenderSucceeded() ? 1 : 0;
 }
 
+double vtkGatunVolumeRepresentation::GetGatunLastImageSampleDistance()
+{
+  return this->GatunMapper->GetLastImageSampleDistance();
+}
+
 //------------------------------------------------------------------------------
 void vtkGatunVolumeRepresentation::SetGatunStreamFromFile(int stream)
 {

@@ -80,6 +80,9 @@ public:
   int GetGatunLastRenderFromFile();
   int GetGatunNumberOfEncodes();
   int GetGatunLastRenderSucceeded();
+  /// The image sample distance of the last render (1: a ray per pixel; more during interaction
+  /// when AutoAdjustSampleDistances finds the allocated time short).
+  double GetGatunLastImageSampleDistance();
   ///@}
 
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,

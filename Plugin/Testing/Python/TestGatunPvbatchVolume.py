@@ -87,6 +87,22 @@ assert stand_in.GetNumberOfCells() == 0, "%d cells in the stand-in" % stand_in.G
 assert stand_in.GetNumberOfPoints() == gatun_sample.EXPECTED_POINTS, stand_in.GetNumberOfPoints()
 stand_in_kib = stand_in.GetActualMemorySize()
 
+# Interactive renders get the shorter time ParaView allocates to them: AutoAdjustSampleDistances
+# may then cast fewer rays (how many depends on the machine's speed: printed, not asserted);
+# the still render after them is 1:1 again, as the one before them.
+assert info(display, "GatunLastImageSampleDistance") == 1.0, "a still render was not 1:1"
+interactive = []
+for _ in range(3):
+    camera.Azimuth(5)
+    view.InteractiveRender()
+    interactive.append(info(display, "GatunLastImageSampleDistance"))
+camera.Azimuth(-15)
+view.StillRender()
+print("image sample distance: interactive renders %s, still render %s"
+      % (", ".join("%.2f" % d for d in interactive), info(display, "GatunLastImageSampleDistance")))
+assert all(d >= 1.0 for d in interactive), interactive
+assert info(display, "GatunLastImageSampleDistance") == 1.0, "the still render after interaction was not 1:1"
+
 # The representation that drew it, and its mapper (built-in session: client-side objects).
 active = display.GetClientSideObject().GetActiveRepresentation()
 assert active.GetClassName() == "vtkGatunVolumeRepresentation", active.GetClassName()
