@@ -75,7 +75,8 @@ cmake --build "$build" -j "$jobs" --target GatunPlugin TestGatunPluginProxies
 step "testing"
 # A failed test runs once more (and its first failure stays in the log): the two-rank MPI tests
 # failed about once in fifteen runs in session 4 (a blank Gatun Volume screenshot through a
-# 2-rank pvserver, a hang of the ranks in ParaView's ordered compositing), not understood yet
-# (Plugin/README.md, "Known problems").
+# 2-rank pvserver, a hang of the ranks in ParaView's ordered compositing). One cause, an Xvfb
+# that reset between clients, is fixed (-noreset); the hang is not understood (Plugin/README.md,
+# "The two-rank MPI tests were flaky").
 ctest --test-dir "$build" -L plugin --output-on-failure --timeout 600 --repeat until-pass:2
 step "done: plugin at $build/lib/paraview-5.11/plugins/GatunPlugin/GatunPlugin.so"
