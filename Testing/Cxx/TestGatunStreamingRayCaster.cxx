@@ -67,12 +67,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -553,7 +553,8 @@ int CheckColorMaps()
               << seconds[1] << " s; max " << d.Max << "/255, RMS " << d.Rms * 255 << "/255\n";
     // The thinning moves a colour by at most a tenth of a level, which flips the rounding of a
     // few channels: 1 level, and 2 where the reference's own rounding went the other way (one
-    // pixel of 43200 in the HSV image). A hundred times the tolerance flips many: RMS 0.3.
+    // pixel of 43200 in the HSV image). Ten times the colour tolerance, or a hundred times the
+    // opacity one, flips many: RMS 0.25-0.29.
     const long pixels = long(images[0].Width) * images[0].Height;
     Check(d.Max <= 2 && d.Over * 10000 <= pixels && d.Rms <= 0.15 / 255,
       std::string(c.name) + ": the thinned functions give the densely sampled ones' image");
