@@ -235,3 +235,38 @@ TEST(TransferFunctionThinning, DegenerateInputs) {
   const std::vector<size_t> keep = thinSamples({0, 1, 2, 3, 4}, {0, 1, std::nan(""), 3, 4}, 1, 1e-3);
   EXPECT_EQ(keep, (std::vector<size_t>{0, 1, 2, 3, 4}));
 }
+
+TEST(Optics, IntervalOfManyNodesMatchesTheDefinition) {
+  // interval(s): 0 for s <= the first node (and NaN), n for s >= the last, else the number of
+  // nodes <= s, whichever way it is found (up to 8 nodes by counting, more by a search): also
+  // exactly on nodes, one ulp either side of them, with clustered nodes and at a large offset.
+  auto reference = [](const std::vector<double>& x, double s) {
+    if (!(s > x.front())) return 0;
+    if (s >= x.back()) return int(x.size());
+    return int(std::upper_bound(x.begin(), x.end(), s) - x.begin());
+  };
+  std::vector<std::vector<double>> sets;
+  std::vector<double> uniform, clustered, offset, nine;
+  for (int i = 0; i < 51; ++i) uniform.push_back(37.35 + 4.79 * i);
+  for (int i = 0; i < 40; ++i) clustered.push_back(i < 30 ? 1e-6 * i : 1.0 + i);
+  for (int i = 0; i < 20; ++i) offset.push_back(1e9 + 1e-6 * i * i);
+  for (int i = 0; i < 9; ++i) nine.push_back(i * 0.125);
+  for (const auto& x : {uniform, clustered, offset, nine}) {
+    TransferFunction tf;
+    tf.colorX = x;
+    tf.colorRGB.assign(x.size(), {0.5, 0.5, 0.5});
+    tf.opacityX = {x.front(), x.back()};
+    tf.opacity = {0.1, 0.2};
+    const LinearTransferFunction f(tf);
+    ASSERT_EQ(f.nodes(), x);
+    std::vector<double> probes = {std::nan(""), -INFINITY, INFINITY, x.front() - 1, x.back() + 1};
+    for (double v : x) {
+      probes.push_back(v);
+      probes.push_back(std::nextafter(v, -INFINITY));
+      probes.push_back(std::nextafter(v, INFINITY));
+    }
+    for (size_t i = 0; i + 1 < x.size(); ++i)
+      for (int q = 1; q < 8; ++q) probes.push_back(x[i] + (x[i + 1] - x[i]) * q / 8);
+    for (double s : probes) EXPECT_EQ(f.interval(s), reference(x, s)) << "s = " << s << " of " << x.size() << " nodes";
+  }
+}
