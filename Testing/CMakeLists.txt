@@ -325,7 +325,7 @@ target_compile_options(TestGatunStreamingRayCaster PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS TestGatunStreamingRayCaster
   MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
 set(_gatun_render_tests)
-foreach(_check image engine vtk depth sampling colormaps file errors)
+foreach(_check image engine vtk depth sampling colormaps reuse file errors)
   gatun_add_test(gatun.render.mapper.${_check}
     COMMAND ${_gatun_x} $<TARGET_FILE:TestGatunStreamingRayCaster> ${_check}
       --temp "${GATUN_TEST_TEMP}/render-${_check}"

@@ -362,6 +362,13 @@ public:
   vtkSmartPointer<vtkTextureObject> Texture;
   std::vector<unsigned char> Pixels;
 
+  // The last image cast, what it was cast from, and what the cast reported and took.
+  std::string LastKey; // "" when there is no image to reuse
+  gatun::Image LastImage;
+  gatun::FileRenderCounters LastCounters;
+  double LastCastSeconds = 0.0;
+  bool Reused = false; // the current render drew LastImage again
+
   bool WarnedCamera = false;
 
   // What GetDataObjectInput() returns when streaming from FileName without an input.
@@ -529,6 +536,9 @@ void vtkGatunStreamingRayCaster::Render(vtkRenderer* ren, vtkVolume* vol)
   this->RaysDropped = 0;
   this->RaysSpawned = 0;
   this->FirstPartialSeconds = this->TotalSeconds = 0.0;
+  this->PiecesInFrame = this->PiecesRendered = this->PiecesCulled = 0;
+  this->LastRenderReusedImage = 0;
+  this->Internals->Reused = false;
   if (!ren || !vol || !vol->GetProperty())
   {
     vtkErrorMacro("Render needs a renderer and a volume with a property.");
@@ -558,9 +568,16 @@ void vtkGatunStreamingRayCaster::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     vtkErrorMacro("Rendering failed: " << e.what());
   }
-  // What vtkVolume adds to its estimated render time (for LOD decisions).
-  this->TimeToDraw =
+  // What vtkVolume adds to its estimated render time (for LOD decisions), and what
+  // AutoAdjustSampleDistances scales by: a reused image costs next to nothing, but the next
+  // cast costs what the last one did.
+  const double seconds =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!this->Internals->Reused)
+  {
+    this->Internals->LastCastSeconds = seconds;
+  }
+  this->TimeToDraw = this->Internals->LastCastSeconds;
 }
 
 //------------------------------------------------------------------------------
@@ -845,6 +862,65 @@ bool vtkGatunStreamingRayCaster::PrepareFromInput(vtkGatunStreamingRayCasterFram
 }
 
 //------------------------------------------------------------------------------
+// Everything a cast and its drawing depend on, flattened: two renders with equal keys draw the
+// same image. The compressed bytes are named by their buffer and by how often the mapper
+// encoded an input or read a file (either refills the buffer).
+static std::string FrameKeyOf(const vtkGatunStreamingRayCasterFrame& frame, int encodes, int reads,
+  const gatun::Camera& cam, const gatun::TransferFunction& tf, const gatun::RenderOptions& o,
+  const int viewport[4])
+{
+  std::string key;
+  auto put = [&key](const void* p, size_t n) { key.append(static_cast<const char*>(p), n); };
+  auto putValue = [&put](const auto& v) { put(&v, sizeof(v)); };
+  auto putVector = [&put, &putValue](const auto& v) {
+    putValue(v.size());
+    if (!v.empty())
+    {
+      put(v.data(), v.size() * sizeof(v[0]));
+    }
+  };
+  putValue(frame.Data);
+  putValue(frame.Size);
+  putValue(encodes);
+  putValue(reads);
+  for (const auto* names : { &frame.Stream.pointArrays, &frame.Stream.cellArrays })
+  {
+    putValue(names->size());
+    for (const std::string& name : *names)
+    {
+      putVector(name);
+    }
+  }
+  putValue(frame.Stream.vertexOrder);
+  putValue(frame.Scalar.cellData);
+  putValue(frame.Scalar.which);
+  putValue(frame.Scalar.component);
+  putVector(frame.Pieces);
+  put(cam.position, sizeof(cam.position));
+  put(cam.focalPoint, sizeof(cam.focalPoint));
+  put(cam.viewUp, sizeof(cam.viewUp));
+  putValue(cam.parallel);
+  putValue(cam.viewAngle);
+  putValue(cam.parallelScale);
+  putValue(cam.nearClip);
+  putValue(cam.farClip);
+  putValue(cam.width);
+  putValue(cam.height);
+  putVector(tf.colorX);
+  putVector(tf.colorRGB);
+  putVector(tf.opacityX);
+  putVector(tf.opacity);
+  putValue(tf.unitDistance);
+  putValue(o.integrator);
+  putValue(o.sampleDistance);
+  putValue(o.threads);
+  putValue(o.maxWalkerBytes);
+  putVector(o.depthLimit);
+  put(viewport, 4 * sizeof(int));
+  return key;
+}
+
+//------------------------------------------------------------------------------
 void vtkGatunStreamingRayCaster::RenderInternal(
   vtkRenderer* ren, vtkVolume* vol, vtkOpenGLRenderWindow* window)
 {
@@ -1000,6 +1076,26 @@ void vtkGatunStreamingRayCaster::RenderInternal(
     }
   }
 
+  // The same inputs as the last image's: draw it again instead of casting. ParaView renders
+  // twice when a representation is first shown, and again on events that change nothing the
+  // volume shows; VTK's own ray caster casts every time.
+  const int viewport[4] = { x0, y0, width, height };
+  std::string key = this->ReuseImage
+    ? FrameKeyOf(frame, this->NumberOfEncodes, this->NumberOfFileReads, cam, tf, options, viewport)
+    : std::string();
+  if (this->ReuseImage && !frame.Empty && !in.LastKey.empty() && key == in.LastKey)
+  {
+    this->DrawImage(window, in.LastImage.rgba.data(), castWidth, castHeight, x0, y0, width, height);
+    this->SetCounters(in.LastCounters);
+    ++this->NumberOfImageReuses;
+    this->LastRenderReusedImage = 1;
+    in.Reused = true;
+    this->LastRenderSucceeded = 1;
+    return;
+  }
+  in.LastKey.clear(); // a failed or aborted cast leaves nothing to reuse
+  in.LastImage = gatun::Image();
+
   // Cast.
   bool aborted = false;
   vtkRenderWindow* renderWindow = ren->GetRenderWindow();
@@ -1030,24 +1126,7 @@ void vtkGatunStreamingRayCaster::RenderInternal(
   gatun::FileRenderCounters fileCounters;
   gatun::Status status = gatun::renderFile(frame.Data, frame.Size, frame.Stream, frame.Scalar,
     cam, tf, fileOptions, image, &fileCounters);
-  counters = fileCounters.total;
-  this->PiecesInFrame = fileCounters.pieces;
-  this->PiecesRendered = fileCounters.piecesRendered;
-  this->PiecesCulled = fileCounters.piecesCulled;
-  this->TetsDecoded = counters.tetsDecoded;
-  this->TetsTouched = counters.tetsTouched;
-  this->TetsSkipped = counters.tetsSkipped;
-  this->TetsFreedAtOnce = counters.tetsFreedAtOnce;
-  this->TetsForced = counters.tetsForced;
-  this->TetsTransparent = counters.tetsTransparent;
-  this->PeakLiveTets = counters.peakLiveTets;
-  this->PeakLiveFaces = counters.peakLiveFaces;
-  this->PeakRaysInFlight = counters.peakRaysInFlight;
-  this->PeakBytes = counters.peakBytes;
-  this->RaysDropped = counters.raysDropped;
-  this->RaysSpawned = counters.raysSpawned;
-  this->FirstPartialSeconds = counters.firstPartialSeconds;
-  this->TotalSeconds = counters.totalSeconds;
+  this->SetCounters(fileCounters);
   if (!status)
   {
     this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
@@ -1076,6 +1155,35 @@ void vtkGatunStreamingRayCaster::RenderInternal(
   }
   this->DrawImage(window, image.rgba.data(), castWidth, castHeight, x0, y0, width, height);
   this->LastRenderSucceeded = 1;
+  if (this->ReuseImage)
+  {
+    in.LastKey = std::move(key);
+    in.LastImage = std::move(image);
+    in.LastCounters = fileCounters;
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkGatunStreamingRayCaster::SetCounters(const gatun::FileRenderCounters& c)
+{
+  const gatun::RenderCounters& t = c.total;
+  this->PiecesInFrame = c.pieces;
+  this->PiecesRendered = c.piecesRendered;
+  this->PiecesCulled = c.piecesCulled;
+  this->TetsDecoded = t.tetsDecoded;
+  this->TetsTouched = t.tetsTouched;
+  this->TetsSkipped = t.tetsSkipped;
+  this->TetsFreedAtOnce = t.tetsFreedAtOnce;
+  this->TetsForced = t.tetsForced;
+  this->TetsTransparent = t.tetsTransparent;
+  this->PeakLiveTets = t.peakLiveTets;
+  this->PeakLiveFaces = t.peakLiveFaces;
+  this->PeakRaysInFlight = t.peakRaysInFlight;
+  this->PeakBytes = t.peakBytes;
+  this->RaysDropped = t.raysDropped;
+  this->RaysSpawned = t.raysSpawned;
+  this->FirstPartialSeconds = t.firstPartialSeconds;
+  this->TotalSeconds = t.totalSeconds;
 }
 
 //------------------------------------------------------------------------------
@@ -1226,6 +1334,9 @@ void vtkGatunStreamingRayCaster::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
   os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
   os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
+  os << indent << "ReuseImage: " << this->ReuseImage << "\n";
+  os << indent << "NumberOfImageReuses: " << this->NumberOfImageReuses << "\n";
+  os << indent << "LastRenderReusedImage: " << this->LastRenderReusedImage << "\n";
   os << indent << "LastImageSampleDistance: " << this->LastImageSampleDistance << "\n";
   os << indent << "PiecesInFrame: " << this->PiecesInFrame << "\n";
   os << indent << "PiecesRendered: " << this->PiecesRendered << "\n";

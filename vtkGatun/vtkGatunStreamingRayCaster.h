@@ -76,6 +76,10 @@ class vtkRenderer;
 class vtkVolume;
 class vtkWindow;
 struct vtkGatunStreamingRayCasterFrame;
+namespace gatun
+{
+struct FileRenderCounters;
+}
 
 class VTKGATUN_EXPORT vtkGatunStreamingRayCaster : public vtkUnstructuredGridVolumeMapper
 {
@@ -171,6 +175,25 @@ public:
    */
   vtkGetMacro(LastImageSampleDistance, double);
   vtkGetVector2Macro(LastImageSize, int);
+  ///@}
+
+  ///@{
+  /**
+   * Draw the last image again, without casting, when a render's inputs all equal the last
+   * cast's: the compressed bytes (the same buffer, no input encoded and no file read since),
+   * the arrays and scalar, the camera in the volume's coordinates, the image and viewport
+   * sizes, the transfer functions as the engine takes them, the integrator and its settings and
+   * the depth of opaque geometry, pixel by pixel. ParaView renders twice when a representation
+   * is first shown, and again on events that change nothing the volume shows. The counters
+   * then repeat the last cast's. Default on; off casts every render, as VTK's ray caster does
+   * (the rendering benchmark's steady frames).
+   */
+  vtkSetMacro(ReuseImage, vtkTypeBool);
+  vtkGetMacro(ReuseImage, vtkTypeBool);
+  vtkBooleanMacro(ReuseImage, vtkTypeBool);
+  /** How many renders drew the last image again, and whether the last one did. */
+  vtkGetMacro(NumberOfImageReuses, int);
+  vtkGetMacro(LastRenderReusedImage, vtkTypeBool);
   ///@}
 
   ///@{
@@ -298,6 +321,9 @@ protected:
   double MinimumImageSampleDistance = 1.0;
   double MaximumImageSampleDistance = 10.0;
   vtkTypeBool AutoAdjustSampleDistances = 1;
+  vtkTypeBool ReuseImage = 1;
+  int NumberOfImageReuses = 0;
+  vtkTypeBool LastRenderReusedImage = 0;
   double LastImageSampleDistance = 1.0;
   int LastImageSize[2] = { 0, 0 };
 
@@ -334,6 +360,7 @@ private:
   bool PrepareFromFile(const std::string& path, vtkGatunStreamingRayCasterFrame& frame);
   bool PrepareFromInput(vtkGatunStreamingRayCasterFrame& frame);
   double ChooseImageSampleDistance(vtkVolume* vol) const;
+  void SetCounters(const gatun::FileRenderCounters& counters);
   void DrawImage(vtkOpenGLRenderWindow* window, const float* rgba, int width, int height,
     int x0, int y0, int viewportWidth, int viewportHeight);
 

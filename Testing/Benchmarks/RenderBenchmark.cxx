@@ -354,6 +354,9 @@ vtkSmartPointer<vtkAbstractVolumeMapper> MakeMapper(const Job& job, vtkUnstructu
   }
   vtkNew<vtkGatunStreamingRayCaster> m;
   m->SetNumberOfThreads(2);
+  // A steady frame casts again, as VTK's ray caster does every render: the mapper would
+  // otherwise draw its last image again for an unchanged scene.
+  m->ReuseImageOff();
   if (job.Integrator.rfind("sampled", 0) == 0)
   {
     m->SetIntegratorToSampled();

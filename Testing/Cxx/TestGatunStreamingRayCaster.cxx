@@ -568,6 +568,75 @@ int CheckColorMaps()
   return CheckFailures() ? 1 : 0;
 }
 
+// A render whose inputs all equal the last cast's draws its image again (ParaView renders twice
+// on a first show); any change of what the image depends on casts again.
+int CheckReuse()
+{
+  auto grid = TestGrid();
+  vtkNew<vtkGatunStreamingRayCaster> mapper;
+  mapper->SetInputData(grid);
+  ErrorLog log;
+  log.WatchWithWarnings(mapper);
+  Scene scene(mapper);
+  scene.ObliqueCamera();
+  int reuses = 0;
+  // Renders once; true when that render drew the last image again, checking the bookkeeping.
+  auto render = [&]() {
+    scene.Window->Render();
+    const bool reused = mapper->GetLastRenderReusedImage() != 0;
+    reuses += reused ? 1 : 0;
+    Check(mapper->GetLastRenderSucceeded() == 1 && mapper->GetNumberOfImageReuses() == reuses,
+      "the render succeeded and the reuses are counted");
+    return reused;
+  };
+  Check(!render(), "the first render casts");
+  const RGBImage first = Capture(scene.Window);
+  const vtkTypeUInt64 decoded = mapper->GetTetsDecoded();
+  const double castTime = mapper->GetTimeToDraw();
+  Check(render(), "an unchanged scene draws the last image again");
+  Check(Compare(first, Capture(scene.Window), 0).Max == 0, "the same image");
+  Check(mapper->GetTetsDecoded() == decoded && mapper->GetTimeToDraw() == castTime,
+    "the counters and the time to draw are the last cast's");
+
+  scene.Renderer->GetActiveCamera()->Azimuth(1);
+  Check(!render(), "a moved camera casts again");
+  Check(Compare(first, Capture(scene.Window), 0).Max > 0, "and the image changed");
+  Check(render(), "then reuses again");
+
+  scene.Property->GetScalarOpacity()->AddPoint(kNodes[1], 0.8);
+  Check(!render(), "a changed transfer function casts again");
+  scene.Property->SetScalarOpacityUnitDistance(2 * kUnitDistance);
+  Check(!render(), "a changed unit distance casts again");
+
+  const int encodes = mapper->GetNumberOfEncodes();
+  grid->GetPointData()->GetScalars()->Modified();
+  Check(!render() && mapper->GetNumberOfEncodes() == encodes + 1, "modified scalars: encoded and cast again");
+
+  vtkNew<vtkSphereSource> source;
+  double c[3];
+  grid->GetCenter(c);
+  source->SetCenter(c);
+  source->SetRadius(0.1 * grid->GetLength());
+  vtkNew<vtkPolyDataMapper> sphereMapper;
+  sphereMapper->SetInputConnection(source->GetOutputPort());
+  vtkNew<vtkActor> sphere;
+  sphere->SetMapper(sphereMapper);
+  scene.Renderer->AddActor(sphere);
+  Check(!render(), "opaque geometry in the volume casts again");
+  Check(render(), "then reuses again");
+  sphere->SetPosition(0.05 * grid->GetLength(), 0, 0);
+  Check(!render(), "moved opaque geometry (other depths) casts again");
+
+  scene.Window->SetSize(kWidth / 2, kHeight / 2);
+  Check(!render(), "a resized window casts again");
+  mapper->SetNumberOfThreads(1);
+  Check(!render(), "other settings cast again");
+  mapper->ReuseImageOff();
+  Check(!render() && !render(), "with ReuseImage off every render casts");
+  Check(log.Messages.empty(), "no errors or warnings (" + log.All() + ")");
+  return CheckFailures() ? 1 : 0;
+}
+
 // Image sample distance: a smaller cast stretched over the viewport, and the automatic choice
 // from the time the renderer allocates (interactive renders cast fewer rays, still ones 1:1).
 int CheckSampling()
@@ -1250,7 +1319,7 @@ int main(int argc, char* argv[])
   }
   if (Temp.empty())
   {
-    std::cerr << "usage: TestGatunStreamingRayCaster image|engine|vtk|depth|sampling|colormaps|file|errors|cli "
+    std::cerr << "usage: TestGatunStreamingRayCaster image|engine|vtk|depth|sampling|colormaps|reuse|file|errors|cli "
                  "--temp DIR [--gatun PATH] [--save]\n";
     return 1;
   }
@@ -1269,6 +1338,8 @@ int main(int argc, char* argv[])
     rc = CheckSampling();
   else if (check == "colormaps")
     rc = CheckColorMaps();
+  else if (check == "reuse")
+    rc = CheckReuse();
   else if (check == "file")
     rc = CheckFile();
   else if (check == "errors")
