@@ -1110,7 +1110,6 @@ void vtkGatunStreamingRayCaster::RenderInternal(
   };
   this->InvokeEvent(vtkCommand::VolumeMapperRenderStartEvent, nullptr);
   gatun::Image image;
-  gatun::RenderCounters counters;
   if (frame.Empty)
   {
     this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
