@@ -52,7 +52,7 @@ void TileCaster::setup(const Crossing* crossings, const std::vector<size_t>& row
     r.t = c.t;
     r.face = c.face;
     r.setPixel(int(c.pixel % W), int(c.pixel / W), dir);
-    addWalker(r, c.t);
+    addWalker(r);
   };
   // Per row, the walkers from the front first, then those from the back: a tetrahedron's rays
   // are neighbouring pixels walking the same way, two of them to a cache line.
@@ -218,7 +218,7 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
       if (along == 0) continue; // in the face's plane: the ray does not enter through it
       r.face = fid;
       r.setPixel(i, j, along > 0 ? 1 : -1);
-      addWalker(r, r.t);
+      addWalker(r);
       ++Spawned;
       C.peakRaysInFlight = std::max<uint64_t>(C.peakRaysInFlight, ++RaysInFlight);
     }
@@ -471,12 +471,12 @@ void TileCaster::attach(uint32_t r, uint32_t fid) {
   f.rays = r;
 }
 
-void TileCaster::addWalker(const SubRay& r, double t0) {
+void TileCaster::addWalker(const SubRay& r) {
   LiveFace& f = Faces[r.face];
   RayNext.push_back(f.rays);
   f.rays = uint32_t(Rays.size());
   Rays.push_back(r); // grows by a quarter: the walkers are the largest thing the engine holds
-  Ends.push_back(WalkerEnd{t0, kNone});
+  Ends.push_back(WalkerEnd{r.t, kNone}); // where it starts: its first step moves r.t on
 }
 
 void TileCaster::process(uint32_t tid) {

@@ -199,7 +199,7 @@ private:
   void drainQueue();
   void forceRemaining();
   void attach(uint32_t ray, uint32_t face);
-  void addWalker(const SubRay& r, double t0); // a new walker, attached to r.face
+  void addWalker(const SubRay& r); // a new walker at r.t, attached to r.face
   void advance(uint32_t ray, uint32_t tet, const tet::TetEdges& e, unsigned entry);
   void meet(uint32_t front, uint32_t back, uint32_t tet, const tet::TetEdges& e, int frontFace, int backFace);
   double scalarAt(const TetShape& g, const double sd[6], int face) const;
