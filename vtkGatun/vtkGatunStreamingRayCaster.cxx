@@ -186,7 +186,7 @@ void ColorFromVTK(vtkColorTransferFunction* f, std::vector<double>& xs,
   auto* discretizable = vtkDiscretizableColorTransferFunction::SafeDownCast(f);
   const bool discretized = discretizable && discretizable->GetDiscretize();
   const bool steps = discretized && discretizable->GetNumberOfValues() < kContinuousTableValues;
-  vtkNew<vtkColorTransferFunction> continuous;
+  vtkSmartPointer<vtkColorTransferFunction> continuous; // made only when needed: every render
   vtkColorTransferFunction* eval = f;
   if (steps)
   {
@@ -194,6 +194,7 @@ void ColorFromVTK(vtkColorTransferFunction* f, std::vector<double>& xs,
   }
   else if (discretized)
   {
+    continuous = vtkSmartPointer<vtkColorTransferFunction>::New();
     continuous->DeepCopy(f); // a plain vtkColorTransferFunction: the same nodes, no table
     eval = continuous;
   }
