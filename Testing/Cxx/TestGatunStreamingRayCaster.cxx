@@ -568,17 +568,30 @@ int CheckColorMaps()
   return CheckFailures() ? 1 : 0;
 }
 
+// The test grid through the mapper in the oblique scene, its errors and warnings watched.
+struct MapperScene
+{
+  vtkSmartPointer<vtkUnstructuredGrid> Grid = TestGrid();
+  vtkNew<vtkGatunStreamingRayCaster> Mapper;
+  ErrorLog Log;
+  Scene View{ Mapper };
+  MapperScene()
+  {
+    this->Mapper->SetInputData(this->Grid);
+    this->Log.WatchWithWarnings(this->Mapper);
+    this->View.ObliqueCamera();
+  }
+};
+
 // A render whose inputs all equal the last cast's draws its image again (ParaView renders twice
 // on a first show); any change of what the image depends on casts again.
 int CheckReuse()
 {
-  auto grid = TestGrid();
-  vtkNew<vtkGatunStreamingRayCaster> mapper;
-  mapper->SetInputData(grid);
-  ErrorLog log;
-  log.WatchWithWarnings(mapper);
-  Scene scene(mapper);
-  scene.ObliqueCamera();
+  MapperScene fixture;
+  vtkUnstructuredGrid* grid = fixture.Grid;
+  vtkGatunStreamingRayCaster* mapper = fixture.Mapper;
+  ErrorLog& log = fixture.Log;
+  Scene& scene = fixture.View;
   int reuses = 0;
   // Renders once; true when that render drew the last image again, checking the bookkeeping.
   auto render = [&]() {
@@ -641,13 +654,10 @@ int CheckReuse()
 // from the time the renderer allocates (interactive renders cast fewer rays, still ones 1:1).
 int CheckSampling()
 {
-  auto grid = TestGrid();
-  vtkNew<vtkGatunStreamingRayCaster> mapper;
-  mapper->SetInputData(grid);
-  ErrorLog log;
-  log.WatchWithWarnings(mapper);
-  Scene scene(mapper);
-  scene.ObliqueCamera();
+  MapperScene fixture;
+  vtkGatunStreamingRayCaster* mapper = fixture.Mapper;
+  ErrorLog& log = fixture.Log;
+  Scene& scene = fixture.View;
   const RGBImage background = BackgroundOf(scene);
   scene.Window->Render();
   const RGBImage full = Capture(scene.Window);
