@@ -15,9 +15,12 @@
 namespace gatun {
 
 /// Raw pages: n bytes rounded up to the page size; huge pages are asked for from 2 MiB on (fewer
-/// page faults on the first touch). Throws std::bad_alloc when the system has none.
-inline void* mapPages(size_t bytes) {
-  void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+/// page faults on the first touch). `populate`: made resident at once, in one call, for memory
+/// that will all be written (a page fault costs several microseconds in a virtual machine).
+/// Throws std::bad_alloc when the system has none.
+inline void* mapPages(size_t bytes, bool populate = false) {
+  const int flags = MAP_PRIVATE | MAP_ANONYMOUS | (populate ? MAP_POPULATE : 0);
+  void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, flags, -1, 0);
   if (p == MAP_FAILED) throw std::bad_alloc();
 #ifdef MADV_HUGEPAGE
   if (bytes >= (size_t(2) << 20)) ::madvise(p, bytes, MADV_HUGEPAGE);

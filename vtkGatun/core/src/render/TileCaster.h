@@ -130,7 +130,7 @@ public:
   const T& operator[](size_t i) const { return Chunks[i >> kShift][i & kMask]; }
   size_t size() const { return Size; }
   void emplace_back() {
-    if ((Size >> kShift) == Chunks.size()) Chunks.push_back(static_cast<T*>(mapPages(kChunkBytes)));
+    if ((Size >> kShift) == Chunks.size()) Chunks.push_back(static_cast<T*>(mapPages(kChunkBytes, true)));
     new (&Chunks[Size >> kShift][Size & kMask]) T{};
     ++Size;
   }
