@@ -372,6 +372,29 @@ public:
 
   bool WarnedCamera = false;
 
+  // The transfer functions of the last render as the engine takes them, and what they were
+  // made from. A map that is not linear in RGB is re-sampled and thinned, which takes up to
+  // ~20 ms (a nearly linear Lab map: one long chord checked at every sample); interactive
+  // renders with the same maps skip that. MTimes only grow, so a new object at an old address
+  // never matches.
+  struct TransferKey
+  {
+    const void* Color = nullptr;
+    const void* Opacity = nullptr;
+    vtkMTimeType ColorTime = 0;
+    vtkMTimeType OpacityTime = 0;
+    int Channels = 0;
+    bool operator==(const TransferKey& o) const
+    {
+      return this->Color == o.Color && this->Opacity == o.Opacity &&
+        this->ColorTime == o.ColorTime && this->OpacityTime == o.OpacityTime &&
+        this->Channels == o.Channels;
+    }
+  };
+  TransferKey LastTransferKey;
+  gatun::TransferFunction LastTransfer; // all but unitDistance
+  bool HaveTransfer = false;
+
   // What GetDataObjectInput() returns when streaming from FileName without an input.
   vtkNew<vtkUnstructuredGrid> Placeholder;
 
@@ -524,6 +547,41 @@ double* vtkGatunStreamingRayCaster::GetBounds()
     vtkMath::UninitializeBounds(this->Bounds);
   }
   return this->Bounds;
+}
+
+//------------------------------------------------------------------------------
+// Component 0's colour and opacity as the engine takes them (unit distance apart), converted
+// again only when a function changed.
+gatun::TransferFunction vtkGatunStreamingRayCaster::TransferFunctionOf(vtkVolumeProperty* property)
+{
+  vtkInternals& in = *this->Internals;
+  const int channels = property->GetColorChannels(0);
+  vtkObject* color = channels == 1
+    ? static_cast<vtkObject*>(property->GetGrayTransferFunction(0))
+    : static_cast<vtkObject*>(property->GetRGBTransferFunction(0));
+  vtkPiecewiseFunction* opacity = property->GetScalarOpacity(0);
+  auto keyNow = [&]() {
+    return vtkInternals::TransferKey{ color, opacity, color ? color->GetMTime() : 0,
+      opacity ? opacity->GetMTime() : 0, channels };
+  };
+  if (!in.HaveTransfer || !(keyNow() == in.LastTransferKey))
+  {
+    gatun::TransferFunction tf;
+    if (channels == 1)
+    {
+      GrayFromVTK(property->GetGrayTransferFunction(0), tf.colorX, tf.colorRGB);
+    }
+    else
+    {
+      ColorFromVTK(property->GetRGBTransferFunction(0), tf.colorX, tf.colorRGB);
+    }
+    OpacityFromVTK(opacity, tf.opacityX, tf.opacity);
+    in.LastTransfer = std::move(tf);
+    in.LastTransferKey = keyNow(); // after: building a discretized map's table may touch it
+    in.HaveTransfer = true;
+    ++this->NumberOfTransferFunctionConversions;
+  }
+  return in.LastTransfer;
 }
 
 //------------------------------------------------------------------------------
@@ -1002,16 +1060,7 @@ void vtkGatunStreamingRayCaster::RenderInternal(
 
   // Transfer functions of component 0.
   vtkVolumeProperty* property = vol->GetProperty();
-  gatun::TransferFunction tf;
-  if (property->GetColorChannels(0) == 1)
-  {
-    GrayFromVTK(property->GetGrayTransferFunction(0), tf.colorX, tf.colorRGB);
-  }
-  else
-  {
-    ColorFromVTK(property->GetRGBTransferFunction(0), tf.colorX, tf.colorRGB);
-  }
-  OpacityFromVTK(property->GetScalarOpacity(0), tf.opacityX, tf.opacity);
+  gatun::TransferFunction tf = this->TransferFunctionOf(property);
   tf.unitDistance = property->GetScalarOpacityUnitDistance(0) / scale;
   if (!(tf.unitDistance > 0))
   {

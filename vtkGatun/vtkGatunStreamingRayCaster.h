@@ -74,11 +74,13 @@
 class vtkOpenGLRenderWindow;
 class vtkRenderer;
 class vtkVolume;
+class vtkVolumeProperty;
 class vtkWindow;
 struct vtkGatunStreamingRayCasterFrame;
 namespace gatun
 {
 struct FileRenderCounters;
+struct TransferFunction;
 }
 
 class VTKGATUN_EXPORT vtkGatunStreamingRayCaster : public vtkUnstructuredGridVolumeMapper
@@ -284,10 +286,13 @@ public:
   ///@{
   /**
    * Bookkeeping of the caches: how many times an input grid was encoded, how many times a
-   * file was read, the size of the compressed bytes rendered last, and whether the last
-   * render streamed from a file (1) or from an encoded input (0).
+   * file was read, how many times the volume property's transfer functions were converted for
+   * the engine (again only when one of them changed), the size of the compressed bytes
+   * rendered last, and whether the last render streamed from a file (1) or from an encoded
+   * input (0).
    */
   vtkGetMacro(NumberOfEncodes, int);
+  vtkGetMacro(NumberOfTransferFunctionConversions, int);
   vtkGetMacro(NumberOfFileReads, int);
   vtkGetMacro(CompressedBytes, vtkTypeUInt64);
   vtkGetMacro(LastRenderFromFile, vtkTypeBool);
@@ -347,6 +352,7 @@ protected:
 
   int NumberOfEncodes = 0;
   int NumberOfFileReads = 0;
+  int NumberOfTransferFunctionConversions = 0;
   vtkTypeUInt64 CompressedBytes = 0;
   vtkTypeBool LastRenderFromFile = 0;
   vtkTypeBool LastRenderSucceeded = 0;
@@ -361,6 +367,7 @@ private:
   bool PrepareFromInput(vtkGatunStreamingRayCasterFrame& frame);
   double ChooseImageSampleDistance(vtkVolume* vol) const;
   void SetCounters(const gatun::FileRenderCounters& counters);
+  gatun::TransferFunction TransferFunctionOf(vtkVolumeProperty* property);
   void DrawImage(vtkOpenGLRenderWindow* window, const float* rgba, int width, int height,
     int x0, int y0, int viewportWidth, int viewportHeight);
 

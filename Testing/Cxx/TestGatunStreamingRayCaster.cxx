@@ -611,15 +611,25 @@ int CheckReuse()
   Check(mapper->GetTetsDecoded() == decoded && mapper->GetTimeToDraw() == castTime,
     "the counters and the time to draw are the last cast's");
 
+  Check(mapper->GetNumberOfTransferFunctionConversions() == 1, "the transfer functions converted once");
+
   scene.Renderer->GetActiveCamera()->Azimuth(1);
   Check(!render(), "a moved camera casts again");
   Check(Compare(first, Capture(scene.Window), 0).Max > 0, "and the image changed");
   Check(render(), "then reuses again");
+  Check(mapper->GetNumberOfTransferFunctionConversions() == 1,
+    "the same transfer functions are not converted again for another view");
 
   scene.Property->GetScalarOpacity()->AddPoint(kNodes[1], 0.8);
   Check(!render(), "a changed transfer function casts again");
+  Check(mapper->GetNumberOfTransferFunctionConversions() == 2, "a changed opacity is converted");
+  scene.Property->GetRGBTransferFunction()->AddRGBPoint(kNodes[1], 0.9, 0.9, 0.1);
+  Check(!render() && mapper->GetNumberOfTransferFunctionConversions() == 3,
+    "a changed colour map casts again and is converted");
   scene.Property->SetScalarOpacityUnitDistance(2 * kUnitDistance);
   Check(!render(), "a changed unit distance casts again");
+  Check(mapper->GetNumberOfTransferFunctionConversions() == 3,
+    "a new unit distance needs no conversion");
 
   const int encodes = mapper->GetNumberOfEncodes();
   grid->GetPointData()->GetScalars()->Modified();
