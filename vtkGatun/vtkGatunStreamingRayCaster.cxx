@@ -1394,6 +1394,8 @@ void vtkGatunStreamingRayCaster::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TotalSeconds: " << this->TotalSeconds << "\n";
   os << indent << "NumberOfEncodes: " << this->NumberOfEncodes << "\n";
   os << indent << "NumberOfFileReads: " << this->NumberOfFileReads << "\n";
+  os << indent << "NumberOfTransferFunctionConversions: " << this->NumberOfTransferFunctionConversions
+     << "\n";
   os << indent << "CompressedBytes: " << this->CompressedBytes << "\n";
   os << indent << "LastRenderFromFile: " << this->LastRenderFromFile << "\n";
   os << indent << "LastRenderSucceeded: " << this->LastRenderSucceeded << "\n";
