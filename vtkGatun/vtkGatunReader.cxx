@@ -5,6 +5,8 @@
 #include "vtkCallbackCommand.h"
 #include "vtkDataArraySelection.h"
 #include "vtkErrorCode.h"
+#include "vtkExecutive.h"
+#include "vtkInformationExecutivePortKey.h"
 #include "vtkFieldData.h"
 #include "vtkInformation.h"
 #include "vtkInformationIntegerRequestKey.h"
@@ -30,10 +32,27 @@ vtkStandardNewMacro(vtkGatunReader);
 
 namespace
 {
-// STREAMING_ONLY(): a request key whose value is stored in the output's information after each
-// execution (under the data key below) and compared with the next request. Unlike its base
-// class it reads a missing data key as 0 (the mesh), so asking an output made before anyone used
-// the key for the mesh does not execute the reader again.
+// The stand-in is granted where it is made: at a vtkGatunReader's output, unless the reader's
+// consumers need the mesh (ConsumersNeedMesh). Elsewhere (a filter the request passes through)
+// the request's own value.
+bool ResolveStreamingOnly(vtkInformation* pipelineInfo)
+{
+  if (!pipelineInfo->Has(vtkGatunReader::STREAMING_ONLY()) ||
+    pipelineInfo->Get(vtkGatunReader::STREAMING_ONLY()) == 0)
+  {
+    return false;
+  }
+  vtkExecutive* producer = nullptr;
+  int port = 0;
+  vtkExecutive::PRODUCER()->Get(pipelineInfo, producer, port);
+  auto* reader = producer ? vtkGatunReader::SafeDownCast(producer->GetAlgorithm()) : nullptr;
+  return !(reader && reader->GetConsumersNeedMesh());
+}
+
+// STREAMING_ONLY(): a request key whose resolved value (ResolveStreamingOnly) is stored in the
+// output's information after each execution (under the data key below) and compared with the
+// next request's. Unlike its base class it reads a missing data key as 0 (the mesh), so asking
+// an output made before anyone used the key for the mesh does not execute the reader again.
 class vtkGatunStreamingOnlyKey : public vtkInformationIntegerRequestKey
 {
 public:
@@ -46,7 +65,12 @@ public:
   bool NeedToExecute(vtkInformation* pipelineInfo, vtkInformation* dobjInfo) override
   {
     const int made = dobjInfo->Has(this->DataKey) ? dobjInfo->Get(this->DataKey) : 0;
-    return made != pipelineInfo->Get(this);
+    return made != (ResolveStreamingOnly(pipelineInfo) ? 1 : 0);
+  }
+
+  void StoreMetaData(vtkInformation*, vtkInformation* pipelineInfo, vtkInformation* dobjInfo) override
+  {
+    dobjInfo->Set(this->DataKey, ResolveStreamingOnly(pipelineInfo) ? 1 : 0);
   }
 };
 
@@ -397,9 +421,7 @@ int vtkGatunReader::RequestData(
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outInfo);
   output->Initialize();
   this->LastOutputWasStreamingOnly = 0;
-  const bool streamingOnly = this->StreamingOnly ||
-    (outInfo->Has(vtkGatunReader::STREAMING_ONLY()) &&
-      outInfo->Get(vtkGatunReader::STREAMING_ONLY()) != 0);
+  const bool streamingOnly = this->StreamingOnly || ResolveStreamingOnly(outInfo);
   const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
     ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
     : 0;
@@ -484,6 +506,7 @@ void vtkGatunReader::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CellDataArraySelection:\n";
   this->CellDataArraySelection->PrintSelf(os, indent.GetNextIndent());
   os << indent << "StreamingOnly: " << this->StreamingOnly << "\n";
+  os << indent << "ConsumersNeedMesh: " << this->ConsumersNeedMesh << "\n";
   os << indent << "LastOutputWasStreamingOnly: " << this->LastOutputWasStreamingOnly << "\n";
   os << indent << "LastNumberOfPoints: " << this->LastNumberOfPoints << "\n";
   os << indent << "LastNumberOfTetrahedra: " << this->LastNumberOfTetrahedra << "\n";

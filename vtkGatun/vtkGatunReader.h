@@ -118,6 +118,18 @@ public:
    */
   static vtkInformationIntegerKey* STREAMING_ONLY();
 
+  ///@{
+  /**
+   * Some consumer of the output needs the cells (default off). The output's data is shared by
+   * all its consumers, so while this is on a STREAMING_ONLY() request gives the mesh too: set
+   * it when a filter that works on cells is connected to a reader whose stand-in a renderer
+   * asked for (ParaView's plugin does, from the reader proxy's consumers).
+   */
+  vtkSetMacro(ConsumersNeedMesh, vtkTypeBool);
+  vtkGetMacro(ConsumersNeedMesh, vtkTypeBool);
+  vtkBooleanMacro(ConsumersNeedMesh, vtkTypeBool);
+  ///@}
+
   /**
    * Whether the last RequestData produced the streaming-only stand-in.
    */
@@ -174,6 +186,7 @@ protected:
   vtkTypeUInt64 LastNumberOfTetrahedra = 0;
   vtkTypeUInt64 LastPeakWorkingSetBytes = 0;
   vtkTypeBool StreamingOnly = 0;
+  vtkTypeBool ConsumersNeedMesh = 0;
   vtkTypeBool LastOutputWasStreamingOnly = 0;
   int NumberOfFilePieces = 1;
 

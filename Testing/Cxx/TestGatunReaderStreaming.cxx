@@ -260,6 +260,28 @@ int Run(const std::string& temp)
       !vtkGatunReader::GetStreamFileName(back) && !requested->GetLastOutputWasStreamingOnly(),
     "asking for the mesh again re-executes the reader and gives the whole grid");
 
+  // A consumer that needs the cells (ConsumersNeedMesh): the request for the stand-in gives the
+  // mesh, without executing again on the next request; cleared, the stand-in again.
+  consumer->SetWant(1);
+  requested->ConsumersNeedMeshOn();
+  consumer->Update();
+  auto cells = [&]() {
+    return vtkUnstructuredGrid::SafeDownCast(consumer->GetOutputDataObject(0))->GetNumberOfCells();
+  };
+  Check(cells() == full->GetNumberOfCells() && !requested->GetLastOutputWasStreamingOnly(),
+    "ConsumersNeedMesh: the stand-in requested, the mesh given");
+  const vtkMTimeType meshAt = requested->GetOutputDataObject(0)->GetMTime();
+  consumer->Modified();
+  consumer->Update();
+  Check(requested->GetOutputDataObject(0)->GetMTime() == meshAt,
+    "ConsumersNeedMesh: the same request again does not re-execute the reader");
+  requested->ConsumersNeedMeshOff();
+  consumer->Update();
+  Check(cells() == 0 && requested->GetLastOutputWasStreamingOnly() != 0,
+    "ConsumersNeedMesh cleared: the stand-in again");
+  consumer->SetWant(0);
+  consumer->Update();
+
   // Rendering.
   Scene scene;
   double bounds[6];
