@@ -1,7 +1,7 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="sources">
     <!-- ================================================================== -->
-    <SourceProxy name="GatunReader"
+    <GatunReaderProxy name="GatunReader"
                  class="vtkGatunReader"
                  label="Gatun Reader">
       <Documentation short_help="Read a losslessly compressed tetrahedral mesh (.gtn)."
@@ -68,6 +68,20 @@
         <Property name="PointArrayStatus" />
       </PropertyGroup>
 
+      <IntVectorProperty name="ConsumersNeedMesh"
+                         command="SetConsumersNeedMesh"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="never"
+                         state_ignored="1">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Set by the proxy (vtkSMGatunReaderProxy), not by hand: 1 while a filter that needs the
+          cells is connected to the reader, which then gives the mesh even when a streaming
+          Gatun Volume asks for its stand-in.
+        </Documentation>
+      </IntVectorProperty>
+
       <IntVectorProperty name="LastOutputWasStreamingOnly"
                          command="GetLastOutputWasStreamingOnly"
                          information_only="1">
@@ -83,6 +97,6 @@
                        file_description="Gatun compressed tetrahedral mesh" />
       </Hints>
       <!-- End of GatunReader -->
-    </SourceProxy>
+    </GatunReaderProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

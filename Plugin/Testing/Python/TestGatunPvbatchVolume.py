@@ -16,8 +16,12 @@ Streaming from the file: with the reader as source and GatunStreamFromFile on (t
 ray caster streams the .gtn (nothing encoded) and the reader holds only its stand-in (no cells,
 under a quarter of the full grid's memory); with GatunStreamFromFile off the reader holds the
 mesh again, the delivered grid is encoded and the image is the same (within 1/255); a source
-that is not the reader (the Tetrahedralize filter) is encoded and renders the same image; once
-the Gatun Volume is hidden, a Surface of the reader in another view gets the whole mesh.
+that is not the reader (the Tetrahedralize filter) is encoded and renders the same image; a
+Clip of the reader gets the mesh while the streaming Gatun Volume is shown (the reader gives the
+mesh to all its consumers then; the image does not change), also after its plane moved, and the
+stand-in comes back when the Clip is deleted; SaveData of the reader meanwhile writes every
+cell; once the Gatun Volume is hidden, a Surface of the
+reader in another view gets the whole mesh.
 """
 import os
 import sys
@@ -175,6 +179,46 @@ assert max(stats["max"]) <= 1, "streaming from the file changed the image"
 display.GatunStreamFromFile = 1
 simple.Render(view)
 assert info(reader, "LastOutputWasStreamingOnly") == 1, "streaming on again: no stand-in"
+
+# A filter applied to the reader while its streaming Gatun Volume is shown gets the mesh: the
+# reader's proxy sees a consumer that is not a representation and sets ConsumersNeedMesh, and
+# the reader gives the mesh to all its consumers (their data is shared). The Gatun Volume
+# renders the same image meanwhile; once the filter is deleted the stand-in comes back.
+clip = simple.Clip(Input=reader)
+clip.UpdatePipeline()
+clip_cells = clip.GetDataInformation().GetNumberOfCells()
+assert reader.ConsumersNeedMesh == 1, "the reader's proxy did not see the Clip"
+assert clip_cells > 0, "the Clip of the reader got no cells"
+assert info(reader, "LastOutputWasStreamingOnly") == 0, "the reader gave a filter the stand-in"
+with_clip = gatun_sample.screenshot_rgb(view, os.path.join(scratch, "gatun-volume-with-clip.png"))
+assert info(display, "GatunRenderSucceeded") == 1, "the Gatun render failed beside a Clip"
+assert info(reader, "LastOutputWasStreamingOnly") == 0, "rendering took the mesh from the Clip"
+clip.ClipType.Origin = [c + 1e-3 for c in clip.ClipType.Origin]
+clip.UpdatePipeline()
+assert clip.GetDataInformation().GetNumberOfCells() > 0, "the moved Clip got no cells"
+stats = gatun_sample.compare(gatun, with_clip)
+print("Gatun Volume beside a Clip of the reader (%d cells; streamed from the file: %d, encodes: "
+      "%d) vs alone: %s" % (clip_cells, info(display, "GatunRenderedFromFile"),
+                            info(display, "GatunNumberOfEncodes"), gatun_sample.describe(stats)))
+assert max(stats["max"]) <= 1, "a Clip of the reader changed the Gatun Volume"
+simple.Delete(clip)
+del clip
+assert reader.ConsumersNeedMesh == 0, "the Clip deleted, the reader's proxy still sees it"
+simple.Render(view)
+assert info(reader, "LastOutputWasStreamingOnly") == 1, "the Clip deleted: no stand-in again"
+# Saving the reader's data while the streaming Gatun Volume is shown writes the whole mesh (a
+# writer is a consumer like the Clip), not the stand-in.
+saved = os.path.join(scratch, "saved-while-streaming.vtu")
+simple.SaveData(saved, proxy=reader)
+written = simple.OpenDataFile(saved)
+written.UpdatePipeline()
+written_cells = written.GetDataInformation().GetNumberOfCells()
+simple.Delete(written)
+del written
+assert written_cells == gatun_sample.EXPECTED_CELLS, "saved %d cells" % written_cells
+print("saved while streaming: %d cells" % written_cells)
+simple.Render(view)
+assert info(reader, "LastOutputWasStreamingOnly") == 1, "after saving: no stand-in again"
 simple.Hide(reader, view)
 other = simple.Show(tetrahedra, view)
 other.SetRepresentationType("Gatun Volume")
