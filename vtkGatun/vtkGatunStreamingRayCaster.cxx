@@ -359,8 +359,7 @@ public:
   std::vector<uint8_t> EncodedBytes;
   uint64_t EncodedTets = 0;
 
-  // Drawing.
-  vtkSmartPointer<vtkTextureObject> Texture;
+  // Drawing: the image as bytes (the buffer is reused from frame to frame).
   std::vector<unsigned char> Pixels;
 
   // The last image cast, what it was cast from, and what the cast reported and took.
@@ -454,15 +453,6 @@ int vtkGatunStreamingRayCaster::FillInputPortInformation(int port, vtkInformatio
   // Streaming from FileName needs no input at all.
   info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
   return ok;
-}
-
-void vtkGatunStreamingRayCaster::ReleaseGraphicsResources(vtkWindow* window)
-{
-  if (this->Internals->Texture)
-  {
-    this->Internals->Texture->ReleaseGraphicsResources(window);
-    this->Internals->Texture = nullptr;
-  }
 }
 
 //------------------------------------------------------------------------------
@@ -1250,11 +1240,12 @@ void vtkGatunStreamingRayCaster::DrawImage(vtkOpenGLRenderWindow* window, const 
   {
     in.Pixels[k] = gatun::toByte(rgba[k]);
   }
-  if (!in.Texture)
-  {
-    in.Texture = vtkSmartPointer<vtkTextureObject>::New();
-  }
-  vtkTextureObject* texture = in.Texture;
+  // A texture of this frame only, released once drawn: one kept across frames can outlive what
+  // it was made with, e.g. in ParaView's pvbatch, where the views share a context and deleting
+  // one view releases resources this texture's quad still referred to (an OpenGL error and no
+  // image on the next frame). Making it again costs a texture name and a four-vertex quad
+  // (its shader program comes from the window's cache).
+  vtkNew<vtkTextureObject> texture;
   texture->SetContext(window);
   const bool oneToOne = width == viewportWidth && height == viewportHeight;
   texture->SetMinificationFilter(oneToOne ? vtkTextureObject::Nearest : vtkTextureObject::Linear);
@@ -1281,6 +1272,7 @@ void vtkGatunStreamingRayCaster::DrawImage(vtkOpenGLRenderWindow* window, const 
   float tcoords[8] = { 0.f, 0.f, 1.f, 0.f, 1.f, 1.f, 0.f, 1.f };
   float verts[12] = { -1.f, -1.f, 0.f, 1.f, -1.f, 0.f, 1.f, 1.f, 0.f, -1.f, 1.f, 0.f };
   texture->CopyToFrameBuffer(tcoords, verts, nullptr, nullptr);
+  texture->ReleaseGraphicsResources(window);
 }
 
 //------------------------------------------------------------------------------

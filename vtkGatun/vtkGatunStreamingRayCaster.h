@@ -212,11 +212,6 @@ public:
    */
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
 
-  /**
-   * Release the texture used to draw the image.
-   */
-  void ReleaseGraphicsResources(vtkWindow*) override;
-
   ///@{
   /**
    * When streaming from a file (FileName, or a vtkGatunReader as producer) the pipeline is not
