@@ -76,9 +76,10 @@
                          state_ignored="1">
         <BooleanDomain name="bool" />
         <Documentation>
-          Set by the proxy (vtkSMGatunReaderProxy), not by hand: 1 while a filter that needs the
-          cells is connected to the reader, which then gives the mesh even when a streaming
-          Gatun Volume asks for its stand-in.
+          Set by the proxy (vtkSMGatunReaderProxy), not by hand: 1 while a consumer of the
+          reader needs the cells (a filter, a writer, a visible representation other than a
+          Gatun Volume); the reader then gives the mesh even when a streaming Gatun Volume asks
+          for its stand-in.
         </Documentation>
       </IntVectorProperty>
 

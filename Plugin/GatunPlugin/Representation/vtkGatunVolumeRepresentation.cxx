@@ -179,8 +179,9 @@ vtkInformation* vtkGatunVolumeRepresentation::InputPortInformation()
 //------------------------------------------------------------------------------
 // The request stays on the reader's output port, which every consumer of the reader shares
 // (ParaView's selection extraction, other representations, filters): they all get the
-// stand-in while this representation streams, and the mesh again once it is hidden, removed
-// or stops streaming.
+// stand-in while this representation streams, unless one of them needs the cells (the
+// reader's proxy, vtkSMGatunReaderProxy, then sets the reader's ConsumersNeedMesh), and the
+// mesh again once it is hidden, removed or stops streaming.
 void vtkGatunVolumeRepresentation::UpdateStreamingRequest()
 {
   vtkInformation* info = this->InputPortInformation();

@@ -4,7 +4,9 @@
 #include "vtkObjectFactory.h"
 #include "vtkSMInputProperty.h"
 #include "vtkSMPropertyHelper.h"
+#include "vtkSMProxyManager.h"
 #include "vtkSMRepresentationProxy.h"
+#include "vtkSMSessionProxyManager.h"
 
 #include <algorithm>
 #include <cstring>
@@ -21,13 +23,48 @@ vtkSMGatunReaderProxy::vtkSMGatunReaderProxy() = default;
 
 vtkSMGatunReaderProxy::~vtkSMGatunReaderProxy()
 {
+  if (vtkSMSessionProxyManager* manager = this->Manager)
+  {
+    manager->RemoveObserver(this->ManagerTags[0]);
+    manager->RemoveObserver(this->ManagerTags[1]);
+  }
   for (const auto& watched : this->Watched)
   {
-    if (vtkSMProxy* proxy = watched.first)
+    if (vtkSMProxy* proxy = watched.Proxy)
     {
-      proxy->RemoveObserver(watched.second);
+      proxy->RemoveObserver(watched.Deleted);
+      proxy->RemoveObserver(watched.Modified);
     }
   }
+}
+
+//------------------------------------------------------------------------------
+// A representation that draws the reader's data as it is: a visible registered representation
+// (one per view, e.g. UnstructuredGridRepresentation, SpreadSheetRepresentation) other than a
+// Gatun Volume, which streams from the file. Its sub-representations (Surface, Outline, the
+// Gatun Volume, ...) are consumers too, visible or not: the one that draws is chosen by the
+// registered one's Representation.
+bool vtkSMGatunReaderProxy::RepresentationNeedsMesh(vtkSMProxy* representation)
+{
+  // Registered ones only: the user's. Sub-representations are not registered (and once their
+  // composite is deleted they lose their parent proxy, so nothing else tells them apart).
+  vtkSMSessionProxyManager* manager = this->GetSessionProxyManager();
+  if (representation == this->Unregistering || !manager ||
+    !manager->IsProxyInGroup(representation, "representations"))
+  {
+    return false;
+  }
+  if (!representation->GetProperty("Visibility") ||
+    vtkSMPropertyHelper(representation, "Visibility").GetAsInt() == 0)
+  {
+    return false;
+  }
+  if (!representation->GetProperty("Representation"))
+  {
+    return true;
+  }
+  const char* drawn = vtkSMPropertyHelper(representation, "Representation").GetAsString();
+  return !drawn || std::strcmp(drawn, "Gatun Volume") != 0;
 }
 
 //------------------------------------------------------------------------------
@@ -35,24 +72,29 @@ bool vtkSMGatunReaderProxy::HasMeshConsumers(vtkSMProxy* ignore)
 {
   for (unsigned int i = 0; i < this->GetNumberOfConsumers(); ++i)
   {
-    // Data flows into pipeline proxies (filters, writers) through input properties. Other
-    // consumers only refer to the reader: the time keeper, the animation helper, a filter's
-    // implicit functions (for the input's bounds), and representations (see the class notes).
+    // Data flows into pipeline proxies (filters, writers) and representations through input
+    // properties. Other consumers only refer to the reader: the time keeper, the animation
+    // helper, a filter's implicit functions (for the input's bounds).
     vtkSMProxy* consumer = this->GetConsumerProxy(i);
-    if (!consumer || consumer == ignore ||
-      !vtkSMInputProperty::SafeDownCast(this->GetConsumerProperty(i)) ||
-      !vtkSMSourceProxy::SafeDownCast(consumer) || vtkSMRepresentationProxy::SafeDownCast(consumer))
+    if (!consumer || consumer == ignore || !vtkSMInputProperty::SafeDownCast(this->GetConsumerProperty(i)))
     {
+      continue;
+    }
+    if (vtkSMRepresentationProxy::SafeDownCast(consumer))
+    {
+      if (this->RepresentationNeedsMesh(consumer))
+      {
+        return true;
+      }
       continue;
     }
     // The extraction ParaView connects to every source for selections (vtkSMSourceProxy::
     // CreateSelectionProxies); the "Extract Selection" filter is "ExtractSelection".
     const char* name = consumer->GetXMLName();
-    if (name && std::strcmp(name, "PVExtractSelection") == 0)
+    if (vtkSMSourceProxy::SafeDownCast(consumer) && !(name && std::strcmp(name, "PVExtractSelection") == 0))
     {
-      continue;
+      return true;
     }
-    return true;
   }
   return false;
 }
@@ -82,33 +124,69 @@ void vtkSMGatunReaderProxy::UpdateConsumersNeedMesh(vtkSMProxy* ignore)
 void vtkSMGatunReaderProxy::CreateVTKObjects()
 {
   this->Superclass::CreateVTKObjects();
+  // A representation is connected before it is registered, and unregistered before it goes.
+  vtkSMSessionProxyManager* manager = this->GetSessionProxyManager();
+  if (manager && !this->Manager)
+  {
+    this->Manager = manager;
+    this->ManagerTags[0] =
+      manager->AddObserver(vtkCommand::RegisterEvent, this, &vtkSMGatunReaderProxy::Registration);
+    this->ManagerTags[1] =
+      manager->AddObserver(vtkCommand::UnRegisterEvent, this, &vtkSMGatunReaderProxy::Registration);
+  }
   this->UpdateConsumersNeedMesh();
+}
+
+//------------------------------------------------------------------------------
+void vtkSMGatunReaderProxy::Registration(vtkObject*, unsigned long event, void* data)
+{
+  auto* info = static_cast<vtkSMProxyManager::RegisteredProxyInformation*>(data);
+  if (!info || info->Type != vtkSMProxyManager::RegisteredProxyInformation::PROXY ||
+    !vtkSMRepresentationProxy::SafeDownCast(info->Proxy))
+  {
+    return;
+  }
+  // (The event comes before an unregistered proxy leaves its group.)
+  this->Unregistering = event == vtkCommand::UnRegisterEvent ? info->Proxy : nullptr;
+  this->UpdateConsumersNeedMesh();
+  this->Unregistering = nullptr;
 }
 
 //------------------------------------------------------------------------------
 void vtkSMGatunReaderProxy::WatchConsumer(vtkSMProxy* proxy)
 {
   // (Dropped entries first: the list stays as long as the live consumers.)
-  auto gone = [](const std::pair<vtkWeakPointer<vtkSMProxy>, unsigned long>& w) { return !w.first; };
+  auto gone = [](const Watch& w) { return !w.Proxy; };
   this->Watched.erase(std::remove_if(this->Watched.begin(), this->Watched.end(), gone), this->Watched.end());
-  for (const auto& watched : this->Watched)
+  if (!proxy ||
+    std::any_of(this->Watched.begin(), this->Watched.end(), [proxy](const Watch& w) { return w.Proxy == proxy; }))
   {
-    if (watched.first == proxy)
-    {
-      return;
-    }
+    return;
   }
-  if (proxy)
-  {
-    this->Watched.emplace_back(
-      proxy, proxy->AddObserver(vtkCommand::DeleteEvent, this, &vtkSMGatunReaderProxy::ConsumerDeleted));
-  }
+  Watch watch;
+  watch.Proxy = proxy;
+  watch.Deleted = proxy->AddObserver(vtkCommand::DeleteEvent, this, &vtkSMGatunReaderProxy::ConsumerDeleted);
+  watch.Modified =
+    proxy->AddObserver(vtkCommand::PropertyModifiedEvent, this, &vtkSMGatunReaderProxy::ConsumerModified);
+  this->Watched.push_back(watch);
 }
 
 //------------------------------------------------------------------------------
 void vtkSMGatunReaderProxy::ConsumerDeleted(vtkObject* caller, unsigned long, void*)
 {
   this->UpdateConsumersNeedMesh(static_cast<vtkSMProxy*>(caller));
+}
+
+//------------------------------------------------------------------------------
+// A representation shown, hidden, or switched to or from Gatun Volume (the call data is the
+// property's name).
+void vtkSMGatunReaderProxy::ConsumerModified(vtkObject*, unsigned long, void* name)
+{
+  const char* property = static_cast<const char*>(name);
+  if (property && (std::strcmp(property, "Visibility") == 0 || std::strcmp(property, "Representation") == 0))
+  {
+    this->UpdateConsumersNeedMesh();
+  }
 }
 
 //------------------------------------------------------------------------------

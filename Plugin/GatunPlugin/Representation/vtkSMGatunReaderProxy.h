@@ -1,22 +1,22 @@
 /**
  * @class   vtkSMGatunReaderProxy
- * @brief   the server-manager proxy of vtkGatunReader: tells the reader whether a filter needs
- *          its cells
+ * @brief   the server-manager proxy of vtkGatunReader: tells the reader whether a consumer
+ *          needs its cells
  *
  * A streaming "Gatun Volume" of the reader asks it for its cell-less stand-in
  * (vtkGatunReader::STREAMING_ONLY()). The reader's output is shared by all its consumers, and
  * on the server nothing says safely who they are (vtkExecutive::CONSUMERS() keeps raw
  * pointers, which ParaView leaves dangling when it deletes a consumer). Here, on the client,
  * the proxy's consumers are known: whenever one is connected or removed, the proxy sets the
- * reader's ConsumersNeedMesh property to whether any consumer other than a representation or
- * ParaView's internal selection extraction (a filter such as Clip) is connected. The reader
- * then gives the mesh to everyone while such a filter exists, and the stand-in again once it
- * is gone.
+ * reader's ConsumersNeedMesh property to whether any consumer needs the cells: a pipeline proxy
+ * other than ParaView's internal selection extraction (a filter such as Clip, a writer), or a
+ * representation that draws the data as it is (below). The reader then gives the mesh to
+ * everyone while such a consumer exists, and the stand-in again once it is gone.
  *
- * Representations are left out: the Gatun Volume wants the stand-in, and the others draw
- * only while visible, which the Gatun Volume's request already follows (it asks only while it
- * is shown; a visible representation of the reader in another view still gets the stand-in,
- * see Plugin/README.md).
+ * Representations count too while they draw the data: a visible representation of the reader
+ * in another view (Surface, Volume, a spreadsheet) needs the cells; a Gatun Volume does not.
+ * Their Visibility and Representation are watched for that, and their registration (only
+ * registered ones count: not the sub-representations every view's representation holds).
  */
 
 #ifndef vtkSMGatunReaderProxy_h
@@ -27,8 +27,9 @@
 
 #include "vtkWeakPointer.h" // for vtkWeakPointer
 
-#include <utility> // for std::pair
-#include <vector>  // for std::vector
+class vtkSMSessionProxyManager;
+
+#include <vector> // for std::vector
 
 class VTKGATUNPARAVIEW_EXPORT vtkSMGatunReaderProxy : public vtkSMSourceProxy
 {
@@ -57,12 +58,25 @@ private:
   void operator=(const vtkSMGatunReaderProxy&) = delete;
 
   void UpdateConsumersNeedMesh(vtkSMProxy* ignore = nullptr);
+  bool RepresentationNeedsMesh(vtkSMProxy* representation);
   // A consumer proxy that is destroyed leaves the consumer list without RemoveConsumer() (its
-  // entry just goes null): each consumer is watched for its DeleteEvent.
+  // entry just goes null): each consumer is watched for its DeleteEvent, and for changes of
+  // its Visibility and Representation.
   void WatchConsumer(vtkSMProxy* proxy);
   void ConsumerDeleted(vtkObject* caller, unsigned long, void*);
-  // Weak: a consumer can go without its DeleteEvent (collected with a reference loop).
-  std::vector<std::pair<vtkWeakPointer<vtkSMProxy>, unsigned long>> Watched;
+  void ConsumerModified(vtkObject* caller, unsigned long, void* name);
+  struct Watch
+  {
+    // Weak: a consumer can go without its DeleteEvent (collected with a reference loop).
+    vtkWeakPointer<vtkSMProxy> Proxy;
+    unsigned long Deleted = 0, Modified = 0; // observer tags
+  };
+  std::vector<Watch> Watched;
+  // Registration of representations in the session's proxy manager.
+  void Registration(vtkObject*, unsigned long event, void* data);
+  vtkWeakPointer<vtkSMSessionProxyManager> Manager;
+  unsigned long ManagerTags[2] = {0, 0};
+  vtkSMProxy* Unregistering = nullptr; // while its UnRegisterEvent is handled
 };
 
 #endif

@@ -20,8 +20,10 @@ that is not the reader (the Tetrahedralize filter) is encoded and renders the sa
 Clip of the reader gets the mesh while the streaming Gatun Volume is shown (the reader gives the
 mesh to all its consumers then; the image does not change), also after its plane moved, and the
 stand-in comes back when the Clip is deleted; SaveData of the reader meanwhile writes every
-cell; once the Gatun Volume is hidden, a Surface of the
-reader in another view gets the whole mesh.
+cell; a Surface (then Outline) of the reader in a second view gets cells while the Gatun Volume
+is shown, a Gatun Volume or a hidden representation there does not count, and once that view is
+deleted the stand-in comes back and the image is drawn as before; once the Gatun Volume is
+hidden, a Surface of the reader in another view gets the whole mesh.
 """
 import os
 import sys
@@ -219,6 +221,38 @@ assert written_cells == gatun_sample.EXPECTED_CELLS, "saved %d cells" % written_
 print("saved while streaming: %d cells" % written_cells)
 simple.Render(view)
 assert info(reader, "LastOutputWasStreamingOnly") == 1, "after saving: no stand-in again"
+# A Surface of the reader in a second view, shown while the streaming Gatun Volume is: the
+# reader's proxy counts a visible representation that is not a Gatun Volume, and the surface
+# gets the mesh. Deleting that view gives the Gatun Volume its stand-in back, and its next
+# image is still drawn (pvbatch's views share one OpenGL context: a texture the mapper kept
+# across frames failed to draw once the other view had released its resources).
+view2 = simple.CreateView("RenderView")
+surface = simple.Show(reader, view2)
+surface.SetRepresentationType("Surface")
+assert reader.ConsumersNeedMesh == 1, "the reader's proxy did not see the visible Surface"
+simple.Render(view2)
+surface_cells = surface.GetRepresentedDataInformation().GetNumberOfCells()
+assert surface_cells > 0, "a Surface beside the streaming Gatun Volume got no cells"
+surface.SetRepresentationType("Gatun Volume")
+assert reader.ConsumersNeedMesh == 0, "a Gatun Volume in the second view still counts as needing the mesh"
+surface.SetRepresentationType("Outline")
+assert reader.ConsumersNeedMesh == 1, "an Outline in the second view does not count"
+simple.Hide(reader, view2)
+assert reader.ConsumersNeedMesh == 0, "a hidden representation still counts"
+simple.Show(reader, view2)
+assert reader.ConsumersNeedMesh == 1, "shown again, the Outline does not count"
+simple.Delete(surface)
+del surface
+simple.Delete(view2)
+del view2
+assert reader.ConsumersNeedMesh == 0, "the second view deleted, the reader's proxy still sees its Outline"
+after_view = gatun_sample.screenshot_rgb(view, os.path.join(scratch, "gatun-volume-after-view.png"))
+assert info(display, "GatunRenderSucceeded") == 1, "the Gatun render failed after a view was deleted"
+assert info(reader, "LastOutputWasStreamingOnly") == 1, "the second view deleted: no stand-in again"
+stats = gatun_sample.compare(gatun, after_view)
+print("Surface in a second view beside the streaming Gatun Volume: %d cells; Gatun Volume after "
+      "that view was deleted vs before: %s" % (surface_cells, gatun_sample.describe(stats)))
+assert max(stats["max"]) <= 1, "the Gatun Volume drew a different image after a view was deleted"
 simple.Hide(reader, view)
 other = simple.Show(tetrahedra, view)
 other.SetRepresentationType("Gatun Volume")
