@@ -377,8 +377,10 @@ bool vtkGatunReader::Decode(
   }
   if (streamingOnly)
   {
-    this->AddStreamMarker(output, stats.tets, share);
+    this->AddStreamMarker(output->GetFieldData(), stats.tets, share);
   }
+  this->LastShare = share;
+  this->LastOutputDecoded = true;
   this->LastNumberOfPoints = stats.points;
   this->LastNumberOfTetrahedra = stats.tets;
   this->LastPeakWorkingSetBytes = stats.peakWorkingSetBytes;
@@ -386,8 +388,19 @@ bool vtkGatunReader::Decode(
 }
 
 //------------------------------------------------------------------------------
+bool vtkGatunReader::AddStreamMarkerTo(vtkDataObject* data)
+{
+  if (!data || !this->LastOutputDecoded)
+  {
+    return false;
+  }
+  this->AddStreamMarker(data->GetFieldData(), this->LastNumberOfTetrahedra, this->LastShare);
+  return true;
+}
+
+//------------------------------------------------------------------------------
 void vtkGatunReader::AddStreamMarker(
-  vtkUnstructuredGrid* output, uint64_t tets, const std::vector<uint32_t>& share) const
+  vtkFieldData* fields, uint64_t tets, const std::vector<uint32_t>& share) const
 {
   // An absolute path: the consumer may run with another working directory (pvserver).
   std::error_code ec;
@@ -398,8 +411,8 @@ void vtkGatunReader::AddStreamMarker(
   vtkNew<vtkTypeInt64Array> count;
   count->SetName(vtkGatunReader::GetStreamTetrahedraArrayName());
   count->InsertNextValue(static_cast<vtkTypeInt64>(tets));
-  output->GetFieldData()->AddArray(file);
-  output->GetFieldData()->AddArray(count);
+  fields->AddArray(file);
+  fields->AddArray(count);
   if (this->NumberOfFilePieces > 1)
   {
     // A multi-piece file: the renderer of this process streams only this share of it.
@@ -409,7 +422,7 @@ void vtkGatunReader::AddStreamMarker(
     {
       pieces->InsertNextValue(p);
     }
-    output->GetFieldData()->AddArray(pieces);
+    fields->AddArray(pieces);
   }
 }
 
@@ -421,6 +434,7 @@ int vtkGatunReader::RequestData(
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outInfo);
   output->Initialize();
   this->LastOutputWasStreamingOnly = 0;
+  this->LastOutputDecoded = false;
   const bool streamingOnly = this->StreamingOnly || ResolveStreamingOnly(outInfo);
   const int piece = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())
     ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER())

@@ -50,6 +50,7 @@
 
 class vtkCallbackCommand;
 class vtkDataArraySelection;
+class vtkFieldData;
 class vtkInformationIntegerKey;
 namespace gatun
 {
@@ -151,6 +152,16 @@ public:
    */
   static const char* GetStreamFileName(vtkDataObject* data);
 
+  /**
+   * Add the stand-in's field arrays (the file, its tetrahedra, this process's pieces) to
+   * `data`, a copy of the mesh this reader last gave, so that a renderer streams the file
+   * instead of encoding the mesh. Only for a consumer that knows `data` is that output,
+   * unmodified (ParaView's Gatun Volume when another consumer made the reader give the mesh):
+   * a filter's output must never carry them. False when the last execution decoded nothing on
+   * this process (a piece past a one-piece file's first, or an error).
+   */
+  bool AddStreamMarkerTo(vtkDataObject* data);
+
   ///@{
   /**
    * Figures of the last successful decode: points and tetrahedra decoded, and the decoder's
@@ -198,8 +209,7 @@ private:
   bool Fail(unsigned long code, const std::string& problem);
   void UpdateSelections(const gatun::FileInfo& info);
   bool Decode(vtkUnstructuredGrid* output, bool streamingOnly, int piece, int numberOfPieces);
-  void AddStreamMarker(
-    vtkUnstructuredGrid* output, uint64_t tets, const std::vector<uint32_t>& share) const;
+  void AddStreamMarker(vtkFieldData* fields, uint64_t tets, const std::vector<uint32_t>& share) const;
   static void SelectionModified(vtkObject*, unsigned long, void* clientData, void*);
 
   vtkCallbackCommand* SelectionObserver = nullptr;
@@ -208,6 +218,9 @@ private:
   // The file bytes between RequestInformation and RequestData, and which file state they are
   // (name, size, modification time), so a file changed in between is read again.
   std::vector<uint8_t> Bytes;
+  // What the last execution decoded on this process, for AddStreamMarkerTo().
+  bool LastOutputDecoded = false;
+  std::vector<uint32_t> LastShare;
   std::string BytesKey;
   std::string FileKey() const;
 };

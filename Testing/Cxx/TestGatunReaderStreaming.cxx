@@ -221,6 +221,29 @@ int Run(const std::string& temp)
       !fullReader->GetLastOutputWasStreamingOnly() && !vtkGatunReader::GetStreamFileName(full),
     "the default read gives the mesh, without the stream marker");
 
+  // AddStreamMarkerTo: a copy of the mesh marked as the stand-in is, the output itself not.
+  {
+    vtkNew<vtkUnstructuredGrid> copy;
+    copy->ShallowCopy(full);
+    copy->SetFieldData(vtkNew<vtkFieldData>());
+    const bool marked = fullReader->AddStreamMarkerTo(copy);
+    const char* named = vtkGatunReader::GetStreamFileName(copy);
+    auto* count = vtkTypeInt64Array::SafeDownCast(
+      copy->GetFieldData()->GetAbstractArray(vtkGatunReader::GetStreamTetrahedraArrayName()));
+    Check(marked && named && std::filesystem::equivalent(named, gtn) && count &&
+        count->GetValue(0) == full->GetNumberOfCells() && !vtkGatunReader::GetStreamFileName(full) &&
+        copy->GetNumberOfCells() == full->GetNumberOfCells(),
+      "AddStreamMarkerTo marks a copy of the mesh with the file and its tetrahedra, not the output");
+    // Piece 1 of 2 of a one-piece file: nothing decoded there, nothing to stream.
+    vtkNew<vtkGatunReader> second;
+    second->SetFileName(gtn.c_str());
+    second->UpdatePiece(1, 2, 0);
+    vtkNew<vtkUnstructuredGrid> other;
+    Check(second->GetOutput()->GetNumberOfCells() == 0 && !second->AddStreamMarkerTo(other) &&
+        !vtkGatunReader::GetStreamFileName(other),
+      "AddStreamMarkerTo refuses where the reader decoded nothing (piece 1 of a one-piece file)");
+  }
+
   // StreamingOnly.
   vtkNew<vtkGatunReader> reader;
   reader->SetFileName(gtn.c_str());
