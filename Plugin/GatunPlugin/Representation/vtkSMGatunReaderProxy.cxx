@@ -23,11 +23,7 @@ vtkSMGatunReaderProxy::vtkSMGatunReaderProxy() = default;
 
 vtkSMGatunReaderProxy::~vtkSMGatunReaderProxy()
 {
-  if (vtkSMSessionProxyManager* manager = this->Manager)
-  {
-    manager->RemoveObserver(this->ManagerTags[0]);
-    manager->RemoveObserver(this->ManagerTags[1]);
-  }
+  this->RemoveManagerObservers();
   for (const auto& watched : this->Watched)
   {
     if (vtkSMProxy* proxy = watched.Proxy)
@@ -103,7 +99,7 @@ bool vtkSMGatunReaderProxy::HasMeshConsumers(vtkSMProxy* ignore)
 // Pushed at once: the consumer's own update, which comes next, must find the reader set.
 void vtkSMGatunReaderProxy::UpdateConsumersNeedMesh(vtkSMProxy* ignore)
 {
-  if (!this->GetProperty(kProperty))
+  if (this->Ending || !this->GetProperty(kProperty))
   {
     return;
   }
@@ -133,8 +129,33 @@ void vtkSMGatunReaderProxy::CreateVTKObjects()
       manager->AddObserver(vtkCommand::RegisterEvent, this, &vtkSMGatunReaderProxy::Registration);
     this->ManagerTags[1] =
       manager->AddObserver(vtkCommand::UnRegisterEvent, this, &vtkSMGatunReaderProxy::Registration);
+    this->ManagerTags[2] =
+      manager->AddObserver(vtkCommand::DeleteEvent, this, &vtkSMGatunReaderProxy::SessionEnding);
   }
   this->UpdateConsumersNeedMesh();
+}
+
+//------------------------------------------------------------------------------
+// The session's proxy manager is going (a disconnection, the end of the process): its proxies
+// are deleted next, and nothing may be pushed to the server any more (at the end of the
+// process that would touch torn-down protobuf state).
+void vtkSMGatunReaderProxy::SessionEnding(vtkObject*, unsigned long, void*)
+{
+  this->Ending = true;
+  this->RemoveManagerObservers();
+}
+
+//------------------------------------------------------------------------------
+void vtkSMGatunReaderProxy::RemoveManagerObservers()
+{
+  if (vtkSMSessionProxyManager* manager = this->Manager)
+  {
+    for (unsigned long tag : this->ManagerTags)
+    {
+      manager->RemoveObserver(tag);
+    }
+  }
+  this->Manager = nullptr;
 }
 
 //------------------------------------------------------------------------------

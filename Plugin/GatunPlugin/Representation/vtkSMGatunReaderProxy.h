@@ -74,8 +74,11 @@ private:
   std::vector<Watch> Watched;
   // Registration of representations in the session's proxy manager.
   void Registration(vtkObject*, unsigned long event, void* data);
+  void SessionEnding(vtkObject*, unsigned long, void*);
+  void RemoveManagerObservers();
   vtkWeakPointer<vtkSMSessionProxyManager> Manager;
-  unsigned long ManagerTags[2] = {0, 0};
+  unsigned long ManagerTags[3] = {0, 0, 0};
+  bool Ending = false; // the session's proxy manager is being deleted
   vtkSMProxy* Unregistering = nullptr; // while its UnRegisterEvent is handled
 };
 
