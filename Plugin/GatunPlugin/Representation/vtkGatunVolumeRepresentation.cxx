@@ -10,6 +10,7 @@
 #include "vtkFieldData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVDataRepresentationPipeline.h"
 #include "vtkPVRenderView.h"
@@ -149,7 +150,7 @@ void vtkGatunVolumeRepresentation::SetGatunStreamFromFile(int stream)
 //------------------------------------------------------------------------------
 // A vtkGatunReader right upstream, or behind the vtkPVPostFilter ParaView puts after every
 // source's output port. Never through other filters: their output is not the file's mesh.
-bool vtkGatunVolumeRepresentation::InputIsGatunReader()
+vtkGatunReader* vtkGatunVolumeRepresentation::UpstreamGatunReader()
 {
   vtkAlgorithmOutput* port =
     this->GetNumberOfInputConnections(0) > 0 ? this->GetInputConnection(0, 0) : nullptr;
@@ -159,13 +160,13 @@ bool vtkGatunVolumeRepresentation::InputIsGatunReader()
     port = producer->GetInputConnection(0, 0);
     producer = port ? port->GetProducer() : nullptr;
   }
-  return vtkGatunReader::SafeDownCast(producer) != nullptr;
+  return vtkGatunReader::SafeDownCast(producer);
 }
 
 //------------------------------------------------------------------------------
 bool vtkGatunVolumeRepresentation::WantsStreamingOnly()
 {
-  return this->GatunStreamFromFile != 0 && this->InputIsGatunReader();
+  return this->GatunStreamFromFile != 0 && this->UpstreamGatunReader() != nullptr;
 }
 
 //------------------------------------------------------------------------------
@@ -233,6 +234,7 @@ int vtkGatunVolumeRepresentation::RequestData(
   vtkDataObject* delivered = this->Preprocessor->GetOutputDataObject(0);
   this->RequestedStreamingOnly = this->WantsStreamingOnly();
   this->DeliveredStandIn = vtkGatunReader::GetStreamFileName(input) != nullptr;
+  this->DeliveredStreamableMesh = false;
   if (this->DeliveredStandIn)
   {
     // The preprocessor (tetrahedra only) drops the points of a grid without cells: the view's
@@ -243,6 +245,20 @@ int vtkGatunVolumeRepresentation::RequestData(
       // And the delivered data must still name the file.
       delivered->GetFieldData()->PassData(input->GetFieldData());
     }
+  }
+  else if (this->RequestedStreamingOnly && delivered && input)
+  {
+    // The reader gave its mesh (another consumer needs the cells: vtkSMGatunReaderProxy set
+    // its ConsumersNeedMesh). The input is still the reader's own output, so the ray caster
+    // can stream the file all the same instead of encoding the mesh: the delivered copy gets
+    // the stand-in's marker, never the reader's output, which its filters pass on.
+    if (delivered->GetFieldData() == input->GetFieldData())
+    {
+      vtkNew<vtkFieldData> own;
+      own->ShallowCopy(input->GetFieldData());
+      delivered->SetFieldData(own);
+    }
+    this->DeliveredStreamableMesh = this->UpstreamGatunReader()->AddStreamMarkerTo(delivered);
   }
   return ok;
 }
@@ -276,4 +292,5 @@ void vtkGatunVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "GatunStreamFromFile: " << this->GatunStreamFromFile << "\n";
   os << indent << "RequestedStreamingOnly: " << this->RequestedStreamingOnly << "\n";
   os << indent << "DeliveredStandIn: " << this->DeliveredStandIn << "\n";
+  os << indent << "DeliveredStreamableMesh: " << this->DeliveredStreamableMesh << "\n";
 }

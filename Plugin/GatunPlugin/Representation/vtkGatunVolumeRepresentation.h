@@ -35,6 +35,7 @@
 #include "vtkGatunParaViewModule.h" // for export macro
 #include "vtkUnstructuredGridVolumeRepresentation.h"
 
+class vtkGatunReader;
 class vtkGatunStreamingRayCaster;
 
 class VTKGATUNPARAVIEW_EXPORT vtkGatunVolumeRepresentation
@@ -121,13 +122,15 @@ private:
   vtkGatunVolumeRepresentation(const vtkGatunVolumeRepresentation&) = delete;
   void operator=(const vtkGatunVolumeRepresentation&) = delete;
 
-  bool InputIsGatunReader();
+  /// A vtkGatunReader right upstream (or behind ParaView's vtkPVPostFilter), else nullptr.
+  vtkGatunReader* UpstreamGatunReader();
   vtkInformation* InputPortInformation();
 
   vtkGatunStreamingRayCaster* GatunMapper;
   int GatunStreamFromFile = 1;
   bool RequestedStreamingOnly = false;
   bool DeliveredStandIn = false;
+  bool DeliveredStreamableMesh = false; // the reader's mesh, marked for streaming
   bool StreamingRequestIsOurs = false;
 };
 

@@ -11,7 +11,8 @@ PYTHONPATH is the same client.) Checks: the server has <ranks> processes; the re
 GatunReader; the data information (summed over the ranks) has exactly the mesh's points and
 cells, so with several ranks the mesh is there once (piece 0 whole, the others empty); the
 Gatun Volume render on the server succeeds, streams the file and leaves the reader holding its
-stand-in; the screenshot equals the built-in session's (reference.png, made by pvbatch) within
+stand-in, and beside a Clip of the reader (which gets the mesh) it still streams the file and
+draws the same image; the screenshot equals the built-in session's (reference.png, made by pvbatch) within
 1/255 per channel.
 """
 import os
@@ -68,6 +69,20 @@ for representation, reference_name in (("Gatun Volume", reference_png), ("Volume
         # The reader lives on the server: its state is the server's (process 0).
         assert info(reader, "LastOutputWasStreamingOnly") == 1, \
             "the server's reader holds the whole mesh while Gatun Volume is shown"
+        # A Clip of the reader makes it give the mesh (vtkSMGatunReaderProxy); the Gatun Volume
+        # still streams the file, each rank only what it streamed before (a rank without a
+        # share must not stream the whole file: the image would change). (Where the image is
+        # rendered, the server's mapper may not be the one that drew: no counters read here.)
+        clip = simple.Clip(Input=reader)
+        clip.UpdatePipeline()
+        assert clip.GetDataInformation().GetNumberOfCells() > 0, "the Clip got no cells"
+        assert info(reader, "LastOutputWasStreamingOnly") == 0, "the Clip got the stand-in"
+        beside = gatun_sample.screenshot_rgb(view, name.replace(".png", "-beside-clip.png"))
+        stats = gatun_sample.compare(pixels, beside)
+        print("Gatun Volume beside a Clip vs alone (%d rank(s)): %s" % (ranks, gatun_sample.describe(stats)))
+        assert max(stats["max"]) <= 1, "a Clip of the reader changed the Gatun Volume"
+        simple.Delete(clip)
+        del clip
     simple.Hide(reader, view)
     simple.Delete(view)
 

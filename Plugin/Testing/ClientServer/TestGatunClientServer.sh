@@ -85,8 +85,9 @@ timeout 240 "$pvbatch" "$here/../Python/gatun_sample.py" "$plugin" "$gtn" "$refe
   --pieces "$pieces" > "$scratch/pvbatch.log" 2>&1 ||
   { cat "$scratch/pvbatch.log" >&2; fail "pvbatch (built-in reference)"; }
 
-# 1b. pvbatch under mpiexec: each rank renders its share of the same file.
-if [ "$ranks" -gt 1 ] && [ "$pieces" -gt 1 ]; then
+# 1b. pvbatch under mpiexec: each rank renders its share of the same file (a one-piece file:
+# rank 0 all of it, the others nothing), alone and beside a Clip of the reader.
+if [ "$ranks" -gt 1 ]; then
   [ "$mpiexec" != "-" ] && command -v "$mpiexec" > /dev/null || fail "mpiexec not found (package openmpi-bin)"
   mpi_gatun=$scratch/mpi-pvbatch-gatun.png mpi_pt=$scratch/mpi-pvbatch-projected.png
   # It takes about 10 s. Once in about fourteen runs in session 4 (in a CI run) the two ranks
@@ -97,7 +98,7 @@ if [ "$ranks" -gt 1 ] && [ "$pieces" -gt 1 ]; then
   for attempt in 1 2; do
     rc=0
     timeout 90 "$mpiexec" --allow-run-as-root --oversubscribe -n "$ranks" "$pvbatch" \
-      "$here/../Python/gatun_sample.py" "$plugin" "$gtn" "$mpi_gatun" "$mpi_pt" --reuse \
+      "$here/../Python/gatun_sample.py" "$plugin" "$gtn" "$mpi_gatun" "$mpi_pt" --reuse --beside-clip \
       > "$scratch/mpi-pvbatch.log" 2>&1 || rc=$?
     [ "$rc" -eq 0 ] && break
     if [ "$rc" -eq 124 ] && [ "$attempt" -eq 1 ]; then

@@ -186,6 +186,7 @@ assert info(reader, "LastOutputWasStreamingOnly") == 1, "streaming on again: no 
 # reader's proxy sees a consumer that is not a representation and sets ConsumersNeedMesh, and
 # the reader gives the mesh to all its consumers (their data is shared). The Gatun Volume
 # renders the same image meanwhile; once the filter is deleted the stand-in comes back.
+encodes_before = info(display, "GatunNumberOfEncodes")
 clip = simple.Clip(Input=reader)
 clip.UpdatePipeline()
 clip_cells = clip.GetDataInformation().GetNumberOfCells()
@@ -203,6 +204,24 @@ print("Gatun Volume beside a Clip of the reader (%d cells; streamed from the fil
       "%d) vs alone: %s" % (clip_cells, info(display, "GatunRenderedFromFile"),
                             info(display, "GatunNumberOfEncodes"), gatun_sample.describe(stats)))
 assert max(stats["max"]) <= 1, "a Clip of the reader changed the Gatun Volume"
+# The reader gives the mesh, but the Gatun Volume still streams the file: the representation
+# marks its delivered copy of the reader's output (never the reader's output itself, which
+# the Clip gets: a Gatun Volume of the Clip must render the Clip).
+assert info(display, "GatunRenderedFromFile") == 1, "beside a Clip the Gatun Volume stopped streaming"
+assert info(display, "GatunNumberOfEncodes") == encodes_before, "beside a Clip the Gatun Volume encoded the mesh"
+clipped = simple.Show(clip, view)
+clipped.SetRepresentationType("Gatun Volume")
+simple.ColorBy(clipped, ("POINTS", "RTData"))
+simple.Hide(reader, view)
+clipped_image = gatun_sample.screenshot_rgb(view, os.path.join(scratch, "gatun-volume-of-clip.png"))
+assert info(clipped, "GatunRenderSucceeded") == 1 and info(clipped, "GatunRenderedFromFile") == 0, \
+    "the Gatun Volume of the Clip streamed the reader's file"
+stats = gatun_sample.compare(gatun, clipped_image)
+print("Gatun Volume of the Clip vs of the reader: " + gatun_sample.describe(stats))
+assert max(stats["max"]) > 16, "the Gatun Volume of the Clip shows the whole mesh"
+simple.Delete(clipped)
+del clipped
+simple.Show(reader, view)
 simple.Delete(clip)
 del clip
 assert reader.ConsumersNeedMesh == 0, "the Clip deleted, the reader's proxy still sees it"
@@ -233,6 +252,8 @@ assert reader.ConsumersNeedMesh == 1, "the reader's proxy did not see the visibl
 simple.Render(view2)
 surface_cells = surface.GetRepresentedDataInformation().GetNumberOfCells()
 assert surface_cells > 0, "a Surface beside the streaming Gatun Volume got no cells"
+simple.Render(view)
+assert info(display, "GatunRenderedFromFile") == 1, "beside a Surface the Gatun Volume stopped streaming"
 surface.SetRepresentationType("Gatun Volume")
 assert reader.ConsumersNeedMesh == 0, "a Gatun Volume in the second view still counts as needing the mesh"
 surface.SetRepresentationType("Outline")

@@ -163,8 +163,15 @@ def lit_pixels(pixels, threshold=8):
 
 if __name__ == "__main__":
     # --pieces N: write the file in N pieces; --reuse: render the existing file, write nothing
-    # (for runs under mpiexec, where the pipeline that makes the sample is distributed).
+    # (for runs under mpiexec, where the pipeline that makes the sample is distributed);
+    # --beside-clip: also render the Gatun Volume beside a Clip of the reader (which makes the
+    # reader give its mesh) and fail unless the image stays the same within 1/255: under
+    # mpiexec every rank renders what it streams, and a rank without a share of the file must
+    # not stream it all.
     args, pieces, reuse = sys.argv[1:], 1, False
+    beside_clip = "--beside-clip" in args
+    if beside_clip:
+        args.remove("--beside-clip")
     if "--reuse" in args:
         args.remove("--reuse")
         reuse = True
@@ -174,7 +181,7 @@ if __name__ == "__main__":
         del args[at:at + 2]
     if len(args) not in (2, 4):
         sys.exit("usage: pvbatch gatun_sample.py <GatunPlugin.so> <out.gtn> [gatun.png projected.png]"
-                 " [--pieces N] [--reuse]")
+                 " [--pieces N] [--reuse] [--beside-clip]")
     sys.argv[1:] = args
     simple.LoadPlugin(sys.argv[1], remote=False, ns=globals())
     if not reuse:
@@ -184,6 +191,15 @@ if __name__ == "__main__":
         mesh = simple.OpenDataFile(sys.argv[2])
         for png, representation in ((sys.argv[3], "Gatun Volume"), (sys.argv[4], "Volume")):
             pixels, view, _ = gatun_volume_screenshot(mesh, png, representation)
+            if beside_clip and representation == "Gatun Volume":
+                clip = simple.Clip(Input=mesh)
+                beside = screenshot_rgb(view, png.replace(".png", "-beside-clip.png"))
+                stats = compare(pixels, beside)
+                print("Gatun Volume beside a Clip of the reader vs alone: " + describe(stats))
+                if max(stats["max"]) > 1:
+                    sys.exit("a Clip of the reader changed the Gatun Volume")
+                simple.Delete(clip)
+                del clip
             # Hidden: a streaming Gatun Volume gives the reader's output back to the mesh.
             simple.Hide(mesh, view)
             if lit_pixels(pixels) < 0.05 * len(pixels):
