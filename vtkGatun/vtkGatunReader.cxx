@@ -377,8 +377,9 @@ bool vtkGatunReader::Decode(
   }
   if (streamingOnly)
   {
-    this->AddStreamMarker(output->GetFieldData(), stats.tets, share);
+    this->AddStreamMarker(output->GetFieldData(), this->FileName, stats.tets, share);
   }
+  this->LastFileName = this->FileName;
   this->LastShare = share;
   this->LastOutputDecoded = true;
   this->LastNumberOfPoints = stats.points;
@@ -394,20 +395,22 @@ bool vtkGatunReader::AddStreamMarkerTo(vtkDataObject* data)
   {
     return false;
   }
-  this->AddStreamMarker(data->GetFieldData(), this->LastNumberOfTetrahedra, this->LastShare);
+  // The file as it was decoded (FileName may have changed since).
+  this->AddStreamMarker(
+    data->GetFieldData(), this->LastFileName, this->LastNumberOfTetrahedra, this->LastShare);
   return true;
 }
 
 //------------------------------------------------------------------------------
-void vtkGatunReader::AddStreamMarker(
-  vtkFieldData* fields, uint64_t tets, const std::vector<uint32_t>& share) const
+void vtkGatunReader::AddStreamMarker(vtkFieldData* fields, const std::string& fileName,
+  uint64_t tets, const std::vector<uint32_t>& share) const
 {
   // An absolute path: the consumer may run with another working directory (pvserver).
   std::error_code ec;
-  std::filesystem::path path = std::filesystem::absolute(this->FileName, ec);
+  std::filesystem::path path = std::filesystem::absolute(fileName, ec);
   vtkNew<vtkStringArray> file;
   file->SetName(vtkGatunReader::GetStreamFileArrayName());
-  file->InsertNextValue(ec ? std::string(this->FileName) : path.string());
+  file->InsertNextValue(ec ? fileName : path.string());
   vtkNew<vtkTypeInt64Array> count;
   count->SetName(vtkGatunReader::GetStreamTetrahedraArrayName());
   count->InsertNextValue(static_cast<vtkTypeInt64>(tets));

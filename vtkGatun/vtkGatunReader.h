@@ -209,7 +209,8 @@ private:
   bool Fail(unsigned long code, const std::string& problem);
   void UpdateSelections(const gatun::FileInfo& info);
   bool Decode(vtkUnstructuredGrid* output, bool streamingOnly, int piece, int numberOfPieces);
-  void AddStreamMarker(vtkFieldData* fields, uint64_t tets, const std::vector<uint32_t>& share) const;
+  void AddStreamMarker(vtkFieldData* fields, const std::string& fileName, uint64_t tets,
+    const std::vector<uint32_t>& share) const;
   static void SelectionModified(vtkObject*, unsigned long, void* clientData, void*);
 
   vtkCallbackCommand* SelectionObserver = nullptr;
@@ -220,6 +221,7 @@ private:
   std::vector<uint8_t> Bytes;
   // What the last execution decoded on this process, for AddStreamMarkerTo().
   bool LastOutputDecoded = false;
+  std::string LastFileName;
   std::vector<uint32_t> LastShare;
   std::string BytesKey;
   std::string FileKey() const;

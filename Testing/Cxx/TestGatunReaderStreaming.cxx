@@ -234,6 +234,15 @@ int Run(const std::string& temp)
         count->GetValue(0) == full->GetNumberOfCells() && !vtkGatunReader::GetStreamFileName(full) &&
         copy->GetNumberOfCells() == full->GetNumberOfCells(),
       "AddStreamMarkerTo marks a copy of the mesh with the file and its tetrahedra, not the output");
+    // The file as decoded, not a FileName set since.
+    const std::string decoded = fullReader->GetFileName();
+    fullReader->SetFileName((temp + "/elsewhere.gtn").c_str());
+    vtkNew<vtkUnstructuredGrid> later;
+    fullReader->AddStreamMarkerTo(later);
+    const char* laterName = vtkGatunReader::GetStreamFileName(later);
+    Check(laterName && std::filesystem::equivalent(laterName, gtn),
+      "AddStreamMarkerTo names the file that was decoded, not a FileName set since");
+    fullReader->SetFileName(decoded.c_str());
     // Piece 1 of 2 of a one-piece file: nothing decoded there, nothing to stream.
     vtkNew<vtkGatunReader> second;
     second->SetFileName(gtn.c_str());
