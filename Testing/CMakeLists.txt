@@ -78,17 +78,19 @@ target_link_libraries(gatunMeshCheck PRIVATE gatunTestSupport VTK::IOExodus)
 
 set(_gatun_cli "$<TARGET_FILE:gatun>")
 set(_gatun_check "$<TARGET_FILE:gatunMeshCheck>")
-set(_gatun_timeout timeout --signal=KILL 900)
 
 # Every test runs under `timeout` as well as ctest's TIMEOUT: a hang is a failure, not a stall.
+# `timeout` asks first (SIGTERM: Scripts/run_with_xvfb.sh then stops its X server) and kills 10 s
+# later; ctest's own limit comes after that.
 function(gatun_add_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "COMMAND;LABELS;FIXTURES;ENVIRONMENT" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  add_test(NAME ${name} COMMAND timeout --signal=KILL ${T_TIMEOUT} ${T_COMMAND})
+  math(EXPR _ctest_timeout "${T_TIMEOUT} + 20")
+  add_test(NAME ${name} COMMAND timeout --kill-after=10 ${T_TIMEOUT} ${T_COMMAND})
   set_tests_properties(${name} PROPERTIES
-    TIMEOUT ${T_TIMEOUT}
+    TIMEOUT ${_ctest_timeout}
     SKIP_RETURN_CODE ${GATUN_SKIP_CODE}
     LABELS "${T_LABELS}")
   if(T_FIXTURES)
@@ -304,18 +306,11 @@ if(GATUN_BENCHMARK_TEST)
 endif()
 
 # ---------------------------------------------------------------- rendering
-# vtkGatunStreamingRayCaster in a real vtkRenderWindow, which needs X: under `xvfb-run -a` with
-# a 24-bit screen (its default is 8 bits), or skipped with a message when xvfb-run is missing.
-# These tests share one lock so two Xvfb servers are never started at once by this ctest
-# (xvfb-run -a can pick the same display number twice). `gatun render` needs no X at all.
-find_program(GATUN_XVFB_RUN xvfb-run)
-if(GATUN_XVFB_RUN)
-  set(_gatun_x "${GATUN_XVFB_RUN}" -a -s "-screen 0 1280x1024x24")
-else()
-  set(_gatun_x bash -c
-    "echo 'xvfb-run not found (apt-get install xvfb xauth): skipping this rendering test'; exit ${GATUN_SKIP_CODE}"
-    --)
-endif()
+# vtkGatunStreamingRayCaster in a real vtkRenderWindow, which needs X: each test under an Xvfb
+# of its own (Scripts/run_with_xvfb.sh: Xvfb picks a free display, so tests can run at once,
+# also beside other jobs' X servers; it exits 77, skipped, when Xvfb is missing). `gatun render`
+# needs no X at all.
+set(_gatun_x bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/run_with_xvfb.sh")
 add_executable(TestGatunStreamingRayCaster Cxx/TestGatunStreamingRayCaster.cxx)
 target_link_libraries(TestGatunStreamingRayCaster PRIVATE
   gatunTestDriverSupport gatun_core VTK::CommonTransforms VTK::FiltersGeneral
@@ -324,13 +319,11 @@ target_link_libraries(TestGatunStreamingRayCaster PRIVATE
 target_compile_options(TestGatunStreamingRayCaster PRIVATE -Wall -Wextra)
 vtk_module_autoinit(TARGETS TestGatunStreamingRayCaster
   MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
-set(_gatun_render_tests)
 foreach(_check image engine vtk depth sampling colormaps reuse file errors)
   gatun_add_test(gatun.render.mapper.${_check}
     COMMAND ${_gatun_x} $<TARGET_FILE:TestGatunStreamingRayCaster> ${_check}
       --temp "${GATUN_TEST_TEMP}/render-${_check}"
     LABELS "render")
-  list(APPEND _gatun_render_tests gatun.render.mapper.${_check})
 endforeach()
 gatun_add_test(gatun.render.cli
   COMMAND $<TARGET_FILE:TestGatunStreamingRayCaster> cli --gatun ${_gatun_cli}
@@ -343,7 +336,6 @@ gatun_add_test(gatun.example.render.python
   COMMAND ${_gatun_x} /usr/bin/python3 "${CMAKE_SOURCE_DIR}/Examples/Python/render_gtn.py"
     "${GATUN_TEST_TEMP}/example_render_py.png"
   LABELS "examples;python;render" ENVIRONMENT "PYTHONPATH=${GATUN_PYTHONPATH}")
-list(APPEND _gatun_render_tests gatun.example.render.cxx gatun.example.render.python)
 # vtkGatunReader's streaming-only output (no cells, field data naming the file) and the ray
 # caster streaming the file it names (ParaView's "Gatun Volume" relies on both).
 add_executable(TestGatunReaderStreaming Cxx/TestGatunReaderStreaming.cxx)
@@ -357,8 +349,6 @@ gatun_add_test(gatun.render.reader_streaming
   COMMAND ${_gatun_x} $<TARGET_FILE:TestGatunReaderStreaming>
     --temp "${GATUN_TEST_TEMP}/render-reader-streaming"
   LABELS "render;vtk")
-list(APPEND _gatun_render_tests gatun.render.reader_streaming)
-set_tests_properties(${_gatun_render_tests} PROPERTIES RESOURCE_LOCK gatun_xvfb)
 
 # ---------------------------------------------------------------- rendering benchmark
 # The paper's Figures 8-9 and the speed-versus-error chart: run by hand with
@@ -383,4 +373,3 @@ gatun_add_test(gatun.render.benchmark.smoke
     --temp "${GATUN_TEST_TEMP}/render-benchmark" --chart "${GATUN_TEST_TEMP}/render-benchmark/chart.png"
     --chart-size 128
   LABELS "benchmark-smoke;render" TIMEOUT 120)
-set_tests_properties(gatun.render.benchmark.smoke PROPERTIES RESOURCE_LOCK gatun_xvfb)

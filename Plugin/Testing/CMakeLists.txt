@@ -1,7 +1,7 @@
 # Tests of the ParaView plugin (label "plugin"), run in the plugin build tree:
 #   ctest --test-dir <plugin build> -L plugin --output-on-failure
 # GatunPlugin.Proxies needs no display. The pvbatch and GUI tests start an Xvfb of their own
-# through xvfb-run (Debian's ParaView renders only through X).
+# (Testing/Scripts/run_with_xvfb.sh; Debian's ParaView renders only through X).
 
 set(_gatun_plugin_file "$<TARGET_FILE:GatunPlugin>")
 set(_gatun_scratch "${CMAKE_CURRENT_BINARY_DIR}/scratch")
@@ -30,15 +30,18 @@ add_test(NAME GatunPlugin.Proxies
 # (2) pvbatch: LoadPlugin, write a .gtn, OpenDataFile, volume render, SaveScreenshot, not blank.
 # (3) the paraview GUI: starts with the plugin, opens a .gtn (--data), applies it, exits cleanly.
 # Both need ParaView's Python modules (python3-paraview, unpacked: see GatunFindParaView.cmake)
-# and an X display, which xvfb-run provides.
+# and an X display, which an Xvfb of the test's own provides.
 find_program(GATUN_PVBATCH NAMES pvbatch HINTS "${ParaView_PREFIX_PATH}/bin"
   DOC "ParaView's pvbatch, for the plugin's pvbatch and GUI tests")
 find_program(GATUN_PARAVIEW NAMES paraview HINTS "${ParaView_PREFIX_PATH}/bin"
   DOC "ParaView's GUI client, for the plugin's GUI smoke test")
-find_program(GATUN_XVFB_RUN NAMES xvfb-run DOC "xvfb-run (package xvfb), for the rendering tests")
+find_program(GATUN_XVFB NAMES Xvfb DOC "Xvfb (package xvfb), for the rendering tests")
+# Each rendering test under an Xvfb of its own (Testing/Scripts/run_with_xvfb.sh: no race for a
+# display number with other jobs' servers, as with xvfb-run -a).
+set(_gatun_x bash "${CMAKE_SOURCE_DIR}/Testing/Scripts/run_with_xvfb.sh")
 
 set(_gatun_missing "")
-foreach(_what IN ITEMS GATUN_PVBATCH GATUN_PARAVIEW GATUN_XVFB_RUN)
+foreach(_what IN ITEMS GATUN_PVBATCH GATUN_PARAVIEW GATUN_XVFB)
   if(NOT ${_what})
     string(APPEND _gatun_missing " ${_what}")
   endif()
@@ -62,7 +65,7 @@ if(_gatun_missing)
   endforeach()
 else()
   add_test(NAME GatunPlugin.Pvbatch
-    COMMAND "${GATUN_XVFB_RUN}" -a -s "-screen 0 1280x1024x24"
+    COMMAND ${_gatun_x}
       "${GATUN_PVBATCH}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestGatunPvbatch.py"
       "${_gatun_plugin_file}" "${_gatun_scratch}/pvbatch")
   add_test(NAME GatunPlugin.GUI
@@ -75,7 +78,7 @@ else()
   # compared with ParaView's Projected tetra rendering.
   if(GATUN_PLUGIN_VOLUME_MAPPER)
     add_test(NAME GatunPlugin.PvbatchGatunVolume
-      COMMAND "${GATUN_XVFB_RUN}" -a -s "-screen 0 1280x1024x24"
+      COMMAND ${_gatun_x}
         "${GATUN_PVBATCH}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestGatunPvbatchVolume.py"
         "${_gatun_plugin_file}" "${_gatun_scratch}/pvbatch-gatun-volume")
     add_test(NAME GatunPlugin.GUIGatunVolume

@@ -26,14 +26,14 @@ fi
 [[ $# -gt 0 && "$1" == "--" ]] && shift
 exe="$build/bin/gatun_render_benchmark"
 [[ -x "$exe" ]] || { echo "$exe not built" >&2; exit 2; }
-if ! command -v xvfb-run >/dev/null; then
-  echo "xvfb-run not found (apt-get install xvfb xauth)" >&2
+if ! command -v Xvfb >/dev/null; then
+  echo "Xvfb not found (apt-get install xvfb)" >&2
   exit 2
 fi
 mkdir -p "$out"
 load=$(cut -d' ' -f1-3 /proc/loadavg)
 echo "machine: $(nproc) cores, $(uname -srm), load average $load" | tee "$out/render_benchmark.txt"
-xvfb-run -a -s "-screen 0 1280x1024x24" "$exe" --temp "$out" \
+bash "$(dirname "$0")/../Scripts/run_with_xvfb.sh" "$exe" --temp "$out" \
   --chart "$out/render_speed_vs_error.png" --chart-mesh combustor --chart-size 512 --rounds 5 "$@" \
   2>&1 | tee -a "$out/render_benchmark.txt"
 echo "tables: $out/render_benchmark.txt; chart: $out/render_speed_vs_error.png"

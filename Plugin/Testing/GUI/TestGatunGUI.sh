@@ -8,9 +8,9 @@
 # apply-gatun-volume.xml also switches to the "Gatun Volume" representation).
 #
 # Needs PYTHONPATH with ParaView's Python modules (for pvbatch, which writes the test file) and
-# starts its own Xvfb through xvfb-run. Passes only if paraview exits with status 0, its log shows
-# the GatunReader proxy executing and building a representation, the test script succeeded, and
-# no error was logged.
+# starts its own Xvfb (Testing/Scripts/run_with_xvfb.sh). Passes only if paraview exits with
+# status 0, its log shows the GatunReader proxy executing and building a representation, the
+# test script succeeded, and no error was logged.
 set -euo pipefail
 
 if [ $# -ne 4 ] && [ $# -ne 5 ]; then
@@ -33,10 +33,12 @@ fail() {
   exit 1
 }
 
-command -v xvfb-run > /dev/null || fail "xvfb-run not found (apt-get install -y xvfb xauth)"
+command -v Xvfb > /dev/null || fail "Xvfb not found (apt-get install -y xvfb)"
+# An X server of each command's own (no race for a display number, unlike xvfb-run -a).
+with_x=(bash "$here/../../../Testing/Scripts/run_with_xvfb.sh")
 
 # The test file, written by the plugin's writer in pvbatch.
-xvfb-run -a "$pvbatch" "$here/../Python/gatun_sample.py" "$plugin_dir/GatunPlugin.so" "$data" \
+"${with_x[@]}" "$pvbatch" "$here/../Python/gatun_sample.py" "$plugin_dir/GatunPlugin.so" "$data" \
   > "$scratch/pvbatch.log" 2>&1 || { cat "$scratch/pvbatch.log" >&2; fail "pvbatch could not write $data"; }
 [ -s "$data" ] || fail "no test file $data"
 
@@ -44,7 +46,7 @@ xvfb-run -a "$pvbatch" "$here/../Python/gatun_sample.py" "$plugin_dir/GatunPlugi
 # --exit needs a test script. The pipeline log shows which proxies executed.
 status=0
 PARAVIEW_LOG_PIPELINE_VERBOSITY=INFO \
-  timeout 180 xvfb-run -a -s "-screen 0 1280x1024x24" \
+  timeout 180 "${with_x[@]}" \
   "$paraview" --dr --plugin-search-paths="$plugin_dir" --plugins=GatunPlugin \
   --data="$data" --test-script="$events" --exit > "$log" 2>&1 || status=$?
 # Strip the terminal colour codes of ParaView's logger.
