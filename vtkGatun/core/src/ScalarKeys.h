@@ -36,10 +36,14 @@ template <typename T> struct KeyTraits {
     return v;
   }
   /// Nearest representable value to a prediction (defined for every double, NaN included).
+  /// A NaN prediction is +0 for every type (FORMAT.md §8): a NaN's bits are not the same
+  /// everywhere (arithmetic and float <-> double conversions may quiet a signalling NaN, pick
+  /// either operand's payload, or be folded away by the compiler), and the encoder and every
+  /// decoder must predict the same bits.
   static T fromDouble(double x) {
+    if (!(x == x)) return T(0);
     if constexpr (std::is_floating_point_v<T>) return T(x);
     else {
-      if (!(x == x)) return T(0);
       constexpr double lo = double(std::numeric_limits<T>::lowest());
       constexpr double hi = double(std::numeric_limits<T>::max());
       if (x <= lo) return std::numeric_limits<T>::lowest();

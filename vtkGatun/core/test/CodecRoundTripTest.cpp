@@ -1,9 +1,11 @@
 // Round trips through encode/decode, compared bit for bit.
+#include "ScalarKeys.h"
 #include "TestMeshes.h"
 #include "gatun/Gatun.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 using namespace gatun;
@@ -44,6 +46,30 @@ TEST(RoundTrip, LatticeFloat64) {
   Mesh m = latticeMesh(5, 7, 3, true);
   expectRoundTrip(m, true);
   expectRoundTrip(m, false);
+}
+
+// FORMAT.md §8: a prediction is converted to the array's type with NaN -> +0, floats included:
+// the bits of a NaN computed in double are not the same in every build (a signalling NaN may or
+// may not be quieted), and a decoder built otherwise than the encoder must predict the same.
+TEST(ScalarKeys, NaNPredictionIsPositiveZero) {
+  const uint32_t signalling = 0x7f800001u;
+  float s;
+  std::memcpy(&s, &signalling, 4);
+  for (double x : {std::nan(""), -std::nan(""), double(s)}) {
+    const float f = KeyTraits<float>::fromDouble(x);
+    const double d = KeyTraits<double>::fromDouble(x);
+    uint32_t fb;
+    uint64_t db;
+    std::memcpy(&fb, &f, 4);
+    std::memcpy(&db, &d, 8);
+    EXPECT_EQ(fb, 0u);
+    EXPECT_EQ(db, 0u);
+    EXPECT_EQ(KeyTraits<int32_t>::fromDouble(x), 0);
+  }
+  // Everything else as before: round to nearest, overflow to infinity, -0 kept.
+  EXPECT_EQ(KeyTraits<float>::fromDouble(1e300), INFINITY);
+  EXPECT_TRUE(std::signbit(KeyTraits<float>::fromDouble(-0.0)));
+  EXPECT_EQ(KeyTraits<float>::fromDouble(0.1), 0.1f);
 }
 
 TEST(RoundTrip, EveryArrayKind) {

@@ -61,7 +61,10 @@ void addAllArrayKinds(Mesh& m, uint32_t seed) {
     a.bytes.resize(n);
     for (size_t i = 0; i < n; ++i) a.bytes[i] = uint8_t(rng());
     if (a.type == ScalarType::Float32 || a.type == ScalarType::Float64) {
-      // Smooth-ish values plus special ones: NaN, -0, inf.
+      // Smooth-ish values plus special ones: NaN, -0, inf, and NaNs by bit pattern (signalling,
+      // negative, with payloads), each followed by a value predicted from it.
+      const uint32_t nan32[] = {0x7f800001u, 0xff800123u, 0x7fc12345u, 0xffffffffu};
+      const uint64_t nan64[] = {0x7ff0000000000001ull, 0xfff0000000abcdefull, 0x7ff8000000012345ull};
       for (uint64_t t = 0; t < tuples * a.components; ++t) {
         double v = std::sin(double(t) * 0.01);
         if (t == 3) v = std::nan("");
@@ -69,6 +72,11 @@ void addAllArrayKinds(Mesh& m, uint32_t seed) {
         if (t == 7) v = INFINITY;
         if (a.type == ScalarType::Float32) { float f = float(v); std::memcpy(&a.bytes[t * 4], &f, 4); }
         else std::memcpy(&a.bytes[t * 8], &v, 8);
+        const uint64_t k = (t - 11) / 4; // t = 11, 15, 19, ...: one NaN pattern each
+        if (t >= 11 && (t - 11) % 4 == 0) {
+          if (a.type == ScalarType::Float32 && k < 4) std::memcpy(&a.bytes[t * 4], &nan32[k], 4);
+          if (a.type == ScalarType::Float64 && k < 3) std::memcpy(&a.bytes[t * 8], &nan64[k], 8);
+        }
       }
     }
   };
