@@ -27,9 +27,9 @@
 
 #include "vtkWeakPointer.h" // for vtkWeakPointer
 
-class vtkSMSessionProxyManager;
-
 #include <vector> // for std::vector
+
+class vtkSMSessionProxyManager;
 
 class VTKGATUNPARAVIEW_EXPORT vtkSMGatunReaderProxy : public vtkSMSourceProxy
 {
