@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(GATUN_ENABLE_VTK "Build the vtkGatun VTK module, its Python wrapping and the gatun tool" ON)
-option(GATUN_SANITIZE "Build the plain C++ core and its tests with AddressSanitizer + UBSan" OFF)
+option(GATUN_SANITIZE "Build everything configured (the core, and with GATUN_ENABLE_VTK the VTK module and its tests) with AddressSanitizer + UBSan" OFF)
 option(GATUN_FUZZ "Build the libFuzzer decoder target (needs clang)" OFF)
 option(GATUN_PARAVIEW_PLUGIN "Build the ParaView plugin (separate build tree, against ParaView's VTK)" OFF)
 option(GATUN_BUILD_TESTING "Build the tests" ON)
