@@ -304,10 +304,14 @@ int main(int argc, char* argv[])
     }
   }
   // A decoder that trusts a count and allocates for it runs out of address space here (and
-  // std::bad_alloc escaping the codec is a crash) instead of taking the machine down.
+  // std::bad_alloc escaping the codec is a crash) instead of taking the machine down. Not under
+  // AddressSanitizer, whose shadow memory alone is far larger than the limit: it reports an
+  // allocation beyond the machine's memory itself.
+#if !defined(__SANITIZE_ADDRESS__)
   struct rlimit lim;
   lim.rlim_cur = lim.rlim_max = rlim_t(6) << 30;
   setrlimit(RLIMIT_AS, &lim);
+#endif
 
   std::string error;
   vtkSmartPointer<vtkUnstructuredGrid> grid = MakeMesh(name, temp, &error);
