@@ -103,7 +103,7 @@ else()
         add_test(NAME ${_test} COMMAND sh -c
           "echo 'cannot run: pvserver or mpiexec (openmpi-bin) not found' >&2; exit 1")
       else()
-        # The script starts its own Xvfb (see there why not xvfb-run -a).
+        # The script runs itself under Testing/Scripts/run_with_xvfb.sh.
         add_test(NAME ${_test}
           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/ClientServer/TestGatunClientServer.sh"
             "${GATUN_PVBATCH}" "${GATUN_PVSERVER}" "${GATUN_MPIEXEC}" "${_gatun_plugin_file}"

@@ -6,8 +6,9 @@
 # Xvfb chooses a free display itself and reports it (-displayfd), so any number of these can
 # run at once, beside other jobs' X servers. (`xvfb-run -a` picks the first display number
 # without a lock file and then starts the server: two runs at once can pick the same number,
-# and the loser's clients abort with "bad X server connection".) A 24-bit screen: Xvfb's
-# default is 8 bits. The command's exit status is this script's; the server is stopped on exit,
+# and the loser's clients abort with "bad X server connection".) -noreset: by default Xvfb
+# resets when its last client leaves and refuses clients that connect meanwhile, which a test
+# starting one process after another meets. A 24-bit screen: Xvfb's default is 8 bits. The command's exit status is this script's; the server is stopped on exit,
 # also when a timeout or ^C ends the command.
 # Without Xvfb: a message and exit status 77, which ctest counts as skipped (SKIP_RETURN_CODE).
 set -euo pipefail

@@ -10,15 +10,13 @@
 # ParaView composites the ranks' images; the images must match the one-process image of the
 # same file. With <ranks> > 1 the same is also checked for pvbatch under mpiexec.
 #
-# Starts an Xvfb of its own (the server renders, the client shows the image) with -displayfd,
-# which picks a display number nobody uses: xvfb-run -a can pick one that another Xvfb on the
-# machine already serves, and the MPI ranks then die with "bad X server connection". The Xvfb
-# runs with -noreset: by default it resets when its last client disconnects, and a client
-# connecting during the reset is refused with the same "bad X server connection". Here one
-# pvbatch ends and the next processes connect at once; with two ranks under load that failed 2
-# of 15 runs of the mpiexec pvbatch step (session 7), with -noreset 0 of 35. Needs
-# PYTHONPATH with ParaView's Python modules. Every process has a timeout; the server and the
-# Xvfb are killed on exit.
+# Runs under an Xvfb of its own (the server renders, the client shows the image), started by
+# Testing/Scripts/run_with_xvfb.sh: -displayfd picks a display number nobody uses (xvfb-run -a
+# can pick one that another Xvfb on the machine already serves, and the MPI ranks then die with
+# "bad X server connection"), and -noreset keeps it from resetting when one pvbatch ends and the
+# next processes connect at once (with two ranks under load that failed 2 of 15 runs of the
+# mpiexec pvbatch step in session 7, with -noreset 0 of 35). Needs PYTHONPATH with ParaView's
+# Python modules. Every process has a timeout; the server and the Xvfb are killed on exit.
 set -euo pipefail
 if [ $# -ne 6 ] && [ $# -ne 7 ]; then
   echo "usage: $0 <pvbatch> <pvserver> <mpiexec or -> <GatunPlugin.so> <ranks> <scratch> [<pieces>]" >&2
@@ -32,10 +30,14 @@ mkdir -p "$scratch"
 # should it still happen with -noreset: on a machine shared with other jobs their X servers
 # could take over a display number (abstract X sockets are per network namespace, lock files
 # per /tmp). Nothing else is retried.
+# Each attempt runs under an Xvfb of its own, which every process of the test shares
+# (Testing/Scripts/run_with_xvfb.sh: it picks a free display with -displayfd, unlike xvfb-run -a).
 if [ -z "${GATUN_CS_ATTEMPT:-}" ]; then
+  command -v Xvfb > /dev/null || { echo "FAIL: Xvfb not found (package xvfb)" >&2; exit 1; }
   for attempt in 1 2; do
     rc=0
-    GATUN_CS_ATTEMPT=$attempt bash "$0" "$@" 2>&1 | tee "$scratch/attempt-$attempt.log" || rc=$?
+    GATUN_CS_ATTEMPT=$attempt bash "$here/../../../Testing/Scripts/run_with_xvfb.sh" bash "$0" "$@" 2>&1 |
+      tee "$scratch/attempt-$attempt.log" || rc=$?
     [ "$rc" -eq 0 ] && exit 0
     grep -q "bad X server connection" "$scratch"/*.log "$scratch/attempt-$attempt.log" 2> /dev/null || exit "$rc"
     echo "attempt $attempt: an X client could not connect to the test's Xvfb; trying again" >&2
@@ -47,15 +49,12 @@ fi
 gtn=$scratch/cs-sample.gtn log=$scratch/pvserver.log
 rm -f "$log" "$scratch"/client-server-*.png
 reference=$scratch/builtin-gatun.png reference_pt=$scratch/builtin-projected.png
-server_pid="" xvfb_pid=""
+server_pid=""
 cleanup() {
   if [ -n "$server_pid" ] && kill -0 "$server_pid" 2> /dev/null; then
     kill -TERM -- "-$server_pid" 2> /dev/null || true
     sleep 1
     kill -KILL -- "-$server_pid" 2> /dev/null || true
-  fi
-  if [ -n "$xvfb_pid" ]; then
-    kill "$xvfb_pid" 2> /dev/null || true
   fi
 }
 trap cleanup EXIT
@@ -65,19 +64,7 @@ fail() {
   exit 1
 }
 
-# 0. The X server.
-command -v Xvfb > /dev/null || fail "Xvfb not found (package xvfb)"
-exec 3> "$scratch/display"
-timeout 600 Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp -noreset > "$scratch/xvfb.log" 2>&1 &
-xvfb_pid=$!
-exec 3>&-
-for _ in $(seq 1 40); do
-  [ -s "$scratch/display" ] && break
-  sleep 0.25
-done
-[ -s "$scratch/display" ] || fail "Xvfb did not start ($(cat "$scratch/xvfb.log"))"
-export DISPLAY=:$(head -n 1 "$scratch/display")
-unset XAUTHORITY
+# 0. The X server (run_with_xvfb.sh's, above).
 echo "Xvfb on $DISPLAY"
 
 # 1. The file and the built-in session's image of the scene.

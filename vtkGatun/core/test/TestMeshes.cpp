@@ -72,8 +72,8 @@ void addAllArrayKinds(Mesh& m, uint32_t seed) {
         if (t == 7) v = INFINITY;
         if (a.type == ScalarType::Float32) { float f = float(v); std::memcpy(&a.bytes[t * 4], &f, 4); }
         else std::memcpy(&a.bytes[t * 8], &v, 8);
-        const uint64_t k = (t - 11) / 4; // t = 11, 15, 19, ...: one NaN pattern each
-        if (t >= 11 && (t - 11) % 4 == 0) {
+        if (t >= 11 && (t - 11) % 4 == 0) { // t = 11, 15, 19, ...: one NaN pattern each
+          const uint64_t k = (t - 11) / 4;
           if (a.type == ScalarType::Float32 && k < 4) std::memcpy(&a.bytes[t * 4], &nan32[k], 4);
           if (a.type == ScalarType::Float64 && k < 3) std::memcpy(&a.bytes[t * 8], &nan64[k], 8);
         }
