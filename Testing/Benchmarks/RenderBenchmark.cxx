@@ -88,6 +88,7 @@
 #include <string>
 #include <sys/stat.h>
 #include <thread>
+#include <time.h>
 #include <unistd.h>
 #include <vector>
 
@@ -889,6 +890,8 @@ struct Settings
   std::vector<std::string> Configs = { "vtk", "mapper", "stream" };
   int Samples = 2500, ChartSize = 256, Repeat = 3;
   int Rounds = 0, RoundsSize = 512; // --rounds: alternating (i) / (iii) at one size
+  int EngineFrames = 0; // --engine-frames: only that many core-engine frames (for profilers)
+  int EngineThreads = 2; // --engine-threads: their threads
   double VtkLimit = 60; // seconds per VTK frame beyond which larger sizes are skipped
   bool Check = false;   // the smoke run: fail on insane figures
   std::string Save;     // prefix for PNGs of every configuration's first frame (debugging)
@@ -1313,6 +1316,68 @@ void PrintRounds(const Settings& set, const Subject& s)
             << "x); the issue's target, at 512^2 on 1M tetrahedra: >= 2x\n";
 }
 
+double ProcessCpuSeconds()
+{
+  timespec t{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+/// --engine-frames N: N frames of the core engine streaming the .gtn at --rounds-size, on
+/// --engine-threads threads (2), in this process and with no window, each frame's time and counters printed: what a
+/// profiler (perf record) should watch, without VTK's start-up or the child processes.
+void PrintEngineFrames(const Settings& set, const Subject& s)
+{
+  const Job job = ViewOf(s, set.RoundsSize);
+  std::vector<uint8_t> bytes;
+  gatun::readFile(s.Gtn, bytes);
+  gatun::StreamOptions so;
+  so.pointArrays = { s.Array };
+  gatun::RenderOptions options;
+  options.threads = set.EngineThreads;
+  // The sequential floor of a frame: decoding the stream alone, reading what the casters
+  // copy of every tetrahedron (its positions and scalars), on one thread.
+  {
+    gatun::TetStream stream;
+    gatun::StreamTet t;
+    double sum = 0;
+    const auto t0 = Clock::now();
+    if (stream.open(bytes.data(), bytes.size(), so))
+      while (stream.next(t))
+        for (int k = 0; k < 4; ++k)
+        {
+          double p[3];
+          stream.position(t.v[k], p);
+          sum += p[0] + stream.pointValue(0, t.v[k]);
+        }
+    std::cout << s.Name << ": decoding alone " << Fmt(Since(t0), 3) << " s (1 thread"
+              << (std::isfinite(sum) ? "" : ", non-finite") << ")\n";
+  }
+  std::cout << s.Name << ", " << set.RoundsSize << "^2, engine frames (" << set.EngineThreads
+            << " threads):\n";
+  for (int f = 0; f < set.EngineFrames; ++f)
+  {
+    gatun::TetStream stream;
+    gatun::Image image;
+    gatun::RenderCounters c;
+    const auto t0 = Clock::now();
+    const double cpu0 = ProcessCpuSeconds();
+    gatun::Status st = stream.open(bytes.data(), bytes.size(), so);
+    if (st)
+      st = gatun::renderStream(stream, gatun::ScalarSelection{}, EngineCamera(job),
+        EngineTransferFunction(job), options, image, &c);
+    if (!st)
+    {
+      std::cout << "  engine: " << st.message() << "\n";
+      return;
+    }
+    const double wall = Since(t0), cpu = ProcessCpuSeconds() - cpu0;
+    std::cout << "  frame " << f + 1 << ": " << Fmt(wall, 3) << " s, CPU " << Fmt(cpu, 3)
+              << " s (" << Fmt(cpu / wall, 2) << " cores busy), " << c.pieces
+              << " pieces, " << c.tetsTouched << " tetrahedra touched\n";
+  }
+}
+
 bool ParseArgs(int argc, char* argv[], Settings& set, bool& quick)
 {
   auto list = [](const std::string& v)
@@ -1360,6 +1425,10 @@ bool ParseArgs(int argc, char* argv[], Settings& set, bool& quick)
       set.Rounds = std::max(0, std::atoi(argv[++i]));
     else if (a == "--rounds-size" && more)
       set.RoundsSize = std::atoi(argv[++i]);
+    else if (a == "--engine-frames" && more)
+      set.EngineFrames = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--engine-threads" && more)
+      set.EngineThreads = std::max(1, std::atoi(argv[++i]));
     else if (a == "--quick")
       quick = true;
     else if (a == "--save-images" && more)
@@ -1420,7 +1489,7 @@ int main(int argc, char* argv[])
       << "usage: gatun_render_benchmark [--combustor DIR] [--mesh NAME]... [--sizes "
          "128,256,512,1024] [--configs vtk,mapper,stream] [--samples N] [--temp DIR] "
          "[--vtk-limit S] [--chart OUT.png] [--chart-mesh NAME] [--chart-size N] [--rounds N] "
-         "[--rounds-size N] [--quick]\n";
+         "[--rounds-size N] [--engine-frames N [--engine-threads N]] [--quick]\n";
     return 2;
   }
   if (quick)
@@ -1450,6 +1519,12 @@ int main(int argc, char* argv[])
     if (!LoadSubject(name, set, *s))
     {
       problems += name == "combustor" ? 0 : 1;
+      continue;
+    }
+    if (set.EngineFrames > 0)
+    {
+      PrintEngineFrames(set, *s);
+      std::remove(s->Gtn.c_str());
       continue;
     }
     std::vector<Row> rows = BenchmarkSubject(set, *s, baselines);
