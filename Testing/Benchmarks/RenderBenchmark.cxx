@@ -1336,23 +1336,25 @@ void PrintEngineFrames(const Settings& set, const Subject& s)
   gatun::RenderOptions options;
   options.threads = set.EngineThreads;
   // The sequential floor of a frame: decoding the stream alone, reading what the casters
-  // copy of every tetrahedron (its positions and scalars), on one thread.
+  // copy of every tetrahedron (its positions and scalars), on one thread; best of 3.
+  double decodeSeconds = 1e300, sum = 0;
+  for (int k = 0; k < 3; ++k)
   {
     gatun::TetStream stream;
     gatun::StreamTet t;
-    double sum = 0;
     const auto t0 = Clock::now();
     if (stream.open(bytes.data(), bytes.size(), so))
       while (stream.next(t))
-        for (int k = 0; k < 4; ++k)
+        for (int q = 0; q < 4; ++q)
         {
           double p[3];
-          stream.position(t.v[k], p);
-          sum += p[0] + stream.pointValue(0, t.v[k]);
+          stream.position(t.v[q], p);
+          sum += p[0] + stream.pointValue(0, t.v[q]);
         }
-    std::cout << s.Name << ": decoding alone " << Fmt(Since(t0), 3) << " s (1 thread"
-              << (std::isfinite(sum) ? "" : ", non-finite") << ")\n";
+    decodeSeconds = std::min(decodeSeconds, Since(t0));
   }
+  std::cout << s.Name << ": decoding alone " << Fmt(decodeSeconds, 3) << " s (1 thread, best of 3"
+            << (std::isfinite(sum) ? "" : ", non-finite") << ")\n";
   std::cout << s.Name << ", " << set.RoundsSize << "^2, engine frames (" << set.EngineThreads
             << " threads):\n";
   for (int f = 0; f < set.EngineFrames; ++f)
