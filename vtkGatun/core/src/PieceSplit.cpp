@@ -4,10 +4,21 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 
 namespace gatun {
 namespace {
+
+/// Midway between the two sides' nearest centroids; where that is not a number (a side's
+/// centroid is NaN, or they are infinities of both signs) a finite one of them, else 0: the
+/// plane only orders the pieces for rendering (FORMAT.md §11.4), and meshes with such
+/// coordinates have no order to respect.
+double planeBetween(double below, double above) {
+  const double mid = below + (above - below) / 2;
+  if (!std::isnan(mid)) return mid;
+  return std::isfinite(below) ? below : std::isfinite(above) ? above : 0.0;
+}
 
 struct Bisector {
   const std::vector<std::array<double, 3>>& Centroid;
@@ -25,9 +36,14 @@ struct Bisector {
     // Tetrahedra in proportion to pieces, at least one per piece on each side.
     size_t k = lo + size_t((unsigned __int128)(hi - lo) * left / count);
     k = std::clamp(k, lo + left, hi - (count - left));
+    // An ordering also where centroids are NaN (a NaN coordinate): those sort after every
+    // other, among themselves by cell id. A comparison that is not one (NaN equivalent to
+    // everything) is undefined behaviour for nth_element.
     auto less = [&](uint32_t a, uint32_t b) {
       const double ca = Centroid[a][axis], cb = Centroid[b][axis];
-      return ca < cb || (ca == cb && a < b); // NaN centroids compare false and end up anywhere
+      const bool na = std::isnan(ca), nb = std::isnan(cb);
+      if (na || nb) return na == nb ? a < b : nb;
+      return ca < cb || (ca == cb && a < b);
     };
     std::nth_element(tets.begin() + lo, tets.begin() + k, tets.begin() + hi, less);
     const double below = Centroid[*std::max_element(tets.begin() + lo, tets.begin() + k, less)][axis];
@@ -35,7 +51,7 @@ struct Bisector {
     PieceSplit node;
     node.axis = uint8_t(axis);
     node.leftPieces = left;
-    node.plane = below + (above - below) / 2;
+    node.plane = planeBetween(below, above);
     Splits.push_back(node);
     split(tets, lo, k, first, left);
     split(tets, k, hi, first + left, count - left);

@@ -2,7 +2,6 @@
 
 #include "ByteIO.h"
 
-#include <cmath>
 #include <sstream>
 
 namespace gatun {
@@ -38,12 +37,14 @@ namespace {
 
 Status corrupt(const std::string& m) { return {StatusCode::Corrupt, "piece table: " + m}; }
 
-/// The splits must describe a binary tree over exactly `count` pieces, in preorder.
+/// The splits must describe a binary tree over exactly `count` pieces, in preorder. Any plane
+/// will do, NaN too: writers before 2026-12-18 wrote NaN for meshes with NaN coordinates, and
+/// the plane only orders the pieces for rendering (a NaN one puts the right pieces first).
 bool validTree(const std::vector<PieceSplit>& splits, size_t& next, uint32_t count) {
   if (count == 1) return true;
   if (next >= splits.size()) return false;
   const PieceSplit& s = splits[next++];
-  if (s.axis > 2 || s.leftPieces == 0 || s.leftPieces >= count || std::isnan(s.plane)) return false;
+  if (s.axis > 2 || s.leftPieces == 0 || s.leftPieces >= count) return false;
   return validTree(splits, next, s.leftPieces) && validTree(splits, next, count - s.leftPieces);
 }
 

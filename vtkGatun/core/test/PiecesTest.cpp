@@ -78,6 +78,32 @@ TEST(Pieces, RoundTripIsBitExactForEveryPieceCount) {
     }
 }
 
+// Coordinates a bisection cannot order: NaN (quiet, signalling, negative) and infinite ones,
+// in some tetrahedra or in all. The writer used to sort NaN centroids with a comparison that is
+// not an ordering, and wrote NaN planes that its own reader refused ("the bisection tree is
+// malformed"): the file was lost. Found by the round-trip fuzzer.
+TEST(Pieces, NonFiniteCoordinatesRoundTrip) {
+  const uint32_t nan32[] = {0x7FC00000u, 0x7F800001u, 0xFFC00001u, 0x7F800000u, 0xFF800000u};
+  for (bool all : {false, true}) {
+    Mesh m = latticeMesh(5, 4, 4, false);
+    for (size_t p = 0; p < m.pointCount(); ++p)
+      if (all || p % 7 == 3)
+        for (int k = 0; k < 3; ++k) std::memcpy(&m.points.bytes[(3 * p + size_t(k)) * 4], &nan32[(p + size_t(k)) % 5], 4);
+    for (bool keep : {true, false})
+      for (uint32_t n : {2u, 3u, 5u}) {
+        SCOPED_TRACE(std::string(all ? "every point" : "some points") + ", pieces " + std::to_string(n) +
+                     (keep ? ", order kept" : ", no order"));
+        std::vector<uint8_t> b = encodePieced(m, n, keep);
+        EXPECT_EQ(infoOf(b).pieceCount(), n);
+        Mesh out;
+        Status s = decode(b.data(), b.size(), out);
+        ASSERT_TRUE(s.isOk()) << s.message();
+        if (keep) EXPECT_EQ(compareMeshes(m, out), "");
+        else EXPECT_EQ(out.tetCount(), m.tetCount());
+      }
+  }
+}
+
 TEST(Pieces, OnePieceIsAVersionOneFile) {
   const Mesh m = latticeMesh(5, 4, 4, false);
   std::vector<uint8_t> one = encodePieced(m, 1, true, 2, true), plain;
