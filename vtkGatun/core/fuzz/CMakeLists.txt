@@ -1,4 +1,4 @@
-# libFuzzer target for the decoder (clang only): cmake -DGATUN_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++
+# libFuzzer targets for the decoder and the round trip (clang only): cmake -DGATUN_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "GATUN_FUZZ needs clang (libFuzzer); configure with CC=clang CXX=clang++")
 endif()
@@ -11,3 +11,9 @@ target_compile_options(gatun_core PRIVATE -fsanitize=fuzzer-no-link,address,unde
 add_executable(gatun_fuzz_seeds MakeSeeds.cpp ../test/TestMeshes.cpp)
 target_link_libraries(gatun_fuzz_seeds PRIVATE gatun_core)
 target_link_options(gatun_fuzz_seeds PRIVATE -fsanitize=address,undefined)
+
+# The lossless promise: meshes made from the input must come back bit for bit.
+add_executable(gatun_roundtrip_fuzzer RoundTripFuzzer.cpp ../test/TestMeshes.cpp)
+target_compile_options(gatun_roundtrip_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(gatun_roundtrip_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(gatun_roundtrip_fuzzer PRIVATE gatun_core)
