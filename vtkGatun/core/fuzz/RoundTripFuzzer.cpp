@@ -12,8 +12,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <string>
 #include <vector>
@@ -23,6 +25,11 @@ namespace {
 using gatun::DataArray;
 using gatun::Mesh;
 using gatun::ScalarType;
+
+[[noreturn]] void fail(const char* what, const std::string& detail) {
+  std::fprintf(stderr, "round trip: %s: %s\n", what, detail.c_str());
+  __builtin_trap();
+}
 
 /// Raw bytes from the input, zeros once it runs out (so short inputs still make whole arrays).
 std::vector<uint8_t> takeBytes(FuzzedDataProvider& in, size_t n) {
@@ -153,9 +160,115 @@ bool canonicalIsUnique(const Mesh& c) {
   return true;
 }
 
-[[noreturn]] void fail(const char* what, const std::string& detail) {
-  std::fprintf(stderr, "round trip: %s: %s\n", what, detail.c_str());
-  __builtin_trap();
+template <typename T> double read(const DataArray& a, size_t i) {
+  T x;
+  std::memcpy(&x, &a.bytes[i * sizeof(T)], sizeof(T));
+  return double(x);
+}
+
+/// Value `i` of a numeric array as the stream hands it out (a double).
+double valueAt(const DataArray& a, size_t i) {
+  switch (a.type) {
+    case ScalarType::Int8: return read<int8_t>(a, i);
+    case ScalarType::UInt8: return read<uint8_t>(a, i);
+    case ScalarType::Int16: return read<int16_t>(a, i);
+    case ScalarType::UInt16: return read<uint16_t>(a, i);
+    case ScalarType::Int32: return read<int32_t>(a, i);
+    case ScalarType::UInt32: return read<uint32_t>(a, i);
+    case ScalarType::Int64: return read<int64_t>(a, i);
+    case ScalarType::UInt64: return read<uint64_t>(a, i);
+    case ScalarType::Float32: return read<float>(a, i);
+    case ScalarType::Float64: return read<double>(a, i);
+    default: fail("stream", "an array of no numeric type");
+  }
+}
+
+/// The same double, NaNs alike whatever their payload (float to double conversion may quiet them).
+bool sameValue(double a, double b) { return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0; }
+
+/// Every tetrahedron has four distinct vertices and no face belongs to more than two.
+bool isManifold(const Mesh& m) {
+  std::map<std::array<uint32_t, 3>, int> faces;
+  for (size_t t = 0; t < m.tetCount(); ++t) {
+    std::array<uint32_t, 4> v{m.tets[4 * t], m.tets[4 * t + 1], m.tets[4 * t + 2], m.tets[4 * t + 3]};
+    std::sort(v.begin(), v.end());
+    if (std::adjacent_find(v.begin(), v.end()) != v.end()) return false;
+    for (int k = 0; k < 4; ++k) {
+      std::array<uint32_t, 3> f;
+      for (int j = 0, n = 0; j < 4; ++j)
+        if (j != k) f[size_t(n++)] = v[size_t(j)];
+      if (++faces[f] > 2) return false;
+    }
+  }
+  return true;
+}
+
+/// A file without the order, in one piece, streamed (what the ray caster and ParaView's
+/// streaming read): the stream's vertex ids and tetrahedra are the decoded mesh's points and
+/// cells, so every streamed tetrahedron, position and selected value must be the decoded one,
+/// and the face links consistent: boundary faces met once each, an Earlier face shared with an
+/// earlier tetrahedron, as many Later faces as Earlier ones (in a manifold mesh).
+void checkStream(const std::vector<uint8_t>& bytes, const Mesh& out) {
+  gatun::StreamOptions so;
+  std::vector<size_t> pointArrays, cellArrays; // indices in out, of the arrays streamed
+  auto select = [](const gatun::AttributeSet& set, std::vector<std::string>& names, std::vector<size_t>& which) {
+    for (size_t i = 0; i < set.arrays.size(); ++i) {
+      const std::string& n = set.arrays[i].name;
+      if (n.empty() || std::count(names.begin(), names.end(), n)) continue;
+      names.push_back(n);
+      which.push_back(i);
+    }
+  };
+  select(out.pointData, so.pointArrays, pointArrays);
+  select(out.cellData, so.cellArrays, cellArrays);
+  gatun::TetStream stream;
+  const gatun::Status opened = stream.open(bytes.data(), bytes.size(), so);
+  if (!opened.isOk()) fail("a file the encoder wrote does not stream", opened.message());
+  const size_t boundary = stream.boundaryFaces().size() / 3;
+  std::vector<int> boundarySeen(boundary, 0);
+  size_t earlier = 0, later = 0;
+  gatun::StreamTet t;
+  uint64_t n = 0;
+  while (stream.next(t)) {
+    if (t.index != n || n >= out.tetCount()) fail("stream", "tetrahedron index or count");
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t v = t.v[k];
+      if (v != out.tets[4 * n + size_t(k)] || v >= stream.vertexCount()) fail("stream", "a tetrahedron's vertex");
+      double p[3];
+      stream.position(v, p);
+      for (int c = 0; c < 3; ++c)
+        if (!sameValue(p[c], valueAt(out.points, 3 * size_t(v) + size_t(c)))) fail("stream", "a position");
+      for (size_t w = 0; w < pointArrays.size(); ++w) {
+        const DataArray& a = out.pointData.arrays[pointArrays[w]];
+        for (uint32_t c = 0; c < a.components; ++c)
+          if (!sameValue(stream.pointValue(w, v, c), valueAt(a, size_t(v) * a.components + c))) fail("stream", "a point value");
+      }
+      const gatun::FaceLink& f = t.face[k];
+      if (f.kind == gatun::FaceKind::Boundary) {
+        if (f.id >= boundary || ++boundarySeen[f.id] > 1) fail("stream", "a boundary face link");
+      } else if (f.kind == gatun::FaceKind::Earlier) {
+        ++earlier;
+        if (f.id >= n) fail("stream", "an Earlier link to a later tetrahedron");
+        for (int j = 0; j < 4; ++j) // the earlier one holds the face's three vertices
+          if (j != k && !std::count(&out.tets[4 * f.id], &out.tets[4 * f.id + 4], t.v[j])) fail("stream", "an Earlier link");
+      } else if (f.kind == gatun::FaceKind::Later) {
+        ++later;
+      }
+    }
+    for (size_t w = 0; w < cellArrays.size(); ++w) {
+      const DataArray& a = out.cellData.arrays[cellArrays[w]];
+      for (uint32_t c = 0; c < a.components; ++c)
+        if (!sameValue(stream.cellValue(w, c), valueAt(a, size_t(n) * a.components + c))) fail("stream", "a cell value");
+    }
+    ++n;
+  }
+  if (!stream.status().isOk()) fail("the stream failed", stream.status().message());
+  if (n != out.tetCount()) fail("stream", "fewer tetrahedra than decoded");
+  // A face of three or more tetrahedra (duplicated ones, non-manifold input) is Later for more
+  // than one of them; otherwise every Later face is named Earlier once.
+  if (earlier > later || (earlier < later && isManifold(out))) fail("stream", "Earlier and Later faces unmatched");
+  for (int seen : boundarySeen)
+    if (seen != 1) fail("stream", "a boundary face not met");
 }
 
 } // namespace
@@ -192,6 +305,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   if (out.pointCount() != mesh.pointCount() || out.tetCount() != mesh.tetCount())
     fail("differs", "point or cell count (without the order)");
+  if (options.pieces == 1) checkStream(bytes, out);
   const Mesh a = gatun::testing::canonical(mesh), b = gatun::testing::canonical(out);
   if (canonicalIsUnique(a)) {
     const std::string d = gatun::compareMeshes(a, b);

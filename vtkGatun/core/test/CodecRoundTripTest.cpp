@@ -250,36 +250,47 @@ TEST(Stream, WithoutVertexOrderTheSameTetrahedra) {
 }
 
 TEST(Stream, SelectedArraysMatchMesh) {
+  // Without the order the decoded mesh is in stream order (points by first appearance, cells
+  // as emitted), so the stream must hand out exactly its tetrahedra, positions and values.
   Mesh m = latticeMesh(5, 5, 5, false);
   addAllArrayKinds(m);
-  std::vector<uint8_t> bytes = encodeOrDie(m, true);
+  std::vector<uint8_t> bytes = encodeOrDie(m, false);
+  Mesh full;
+  ASSERT_TRUE(decode(bytes.data(), bytes.size(), full).isOk());
+  auto arrayNamed = [](const AttributeSet& set, const std::string& name) -> const DataArray* {
+    for (const DataArray& a : set.arrays)
+      if (a.name == name) return &a;
+    return nullptr;
+  };
+  const DataArray* dens = arrayNamed(full.pointData, "Density");
+  const DataArray* cell = arrayNamed(full.cellData, "c_float64_1");
+  ASSERT_TRUE(dens && cell);
+  ASSERT_EQ(dens->type, ScalarType::Float32);
+  ASSERT_EQ(cell->type, ScalarType::Float64);
   TetStream s;
   StreamOptions so;
   so.pointArrays = {"Density"};
   so.cellArrays = {"c_float64_1"};
   ASSERT_TRUE(s.open(bytes.data(), bytes.size(), so).isOk());
-  Mesh full;
-  ASSERT_TRUE(decode(bytes.data(), bytes.size(), full).isOk());
+  auto same = [](double a, double b) { return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0; };
   StreamTet t;
-  size_t n = 0;
-  const float* dens = full.pointData.arrays[0].data<float>();
-  int cellIdx = -1;
-  for (size_t i = 0; i < full.cellData.arrays.size(); ++i)
-    if (full.cellData.arrays[i].name == "c_float64_1") cellIdx = int(i);
-  ASSERT_GE(cellIdx, 0);
-  std::vector<std::pair<double, double>> cellValues; // (stream value, any original)
+  size_t n = 0, mismatches = 0;
   while (s.next(t)) {
-    ++n;
+    ASSERT_LT(n, full.tetCount());
     for (int k = 0; k < 4; ++k) {
+      const uint32_t v = t.v[k];
+      ASSERT_EQ(v, full.tets[4 * n + size_t(k)]) << "tetrahedron " << n;
       double p[3];
-      s.position(t.v[k], p);
-      EXPECT_TRUE(std::isfinite(p[0]));
-      (void)dens;
+      s.position(v, p);
+      for (int c = 0; c < 3; ++c) mismatches += same(p[c], double(full.points.data<float>()[3 * v + size_t(c)])) ? 0 : 1;
+      mismatches += same(s.pointValue(0, v), double(dens->data<float>()[v])) ? 0 : 1;
     }
-    double cv = s.cellValue(0);
-    EXPECT_TRUE(cv == cv || std::isnan(cv));
+    mismatches += same(s.cellValue(0), cell->data<double>()[n]) ? 0 : 1;
+    ++n;
   }
+  ASSERT_TRUE(s.status().isOk()) << s.status().message();
   EXPECT_EQ(n, m.tetCount());
+  EXPECT_EQ(mismatches, 0u);
 }
 
 TEST(Stats, ReportsSizesAndCommands) {
