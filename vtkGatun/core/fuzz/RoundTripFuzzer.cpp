@@ -2,9 +2,10 @@
 // options, and whatever encodes must decode to the same bits. DecodeFuzzer.cpp throws arbitrary
 // bytes at the decoder; this one only makes valid files, so it explores what the encoder and
 // decoder must agree on: predictions from NaNs of every kind, infinities, denormals and -0,
-// every array type and width, degenerate, inverted, duplicated and non-manifold tetrahedra, raw
-// ones, unused points, several pieces. A difference traps (the input is then a reproducer).
-// Found at once: NaN coordinates in a file of several pieces (PiecesTest NonFiniteCoordinates).
+// every array type and width (field data's strings too), degenerate, inverted, duplicated and
+// non-manifold tetrahedra, raw ones, unused points, several pieces. A difference traps (the
+// input is then a reproducer). Found at once: NaN coordinates in a file of several pieces
+// (PiecesTest NonFiniteCoordinatesRoundTrip).
 #include "../test/TestMeshes.h"
 #include "gatun/Gatun.h"
 
@@ -292,6 +293,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   int index = 0;
   makeAttributes(in, mesh.pointData, mesh.pointCount(), index);
   makeAttributes(in, mesh.cellData, mesh.tetCount(), index);
+  // Field data: numeric arrays of any length, and strings (empty ones, NULs, any bytes).
+  for (int f = in.ConsumeIntegralInRange<int>(0, 2); f > 0; --f) {
+    const uint64_t tuples = in.ConsumeIntegralInRange<uint64_t>(0, 5);
+    if (in.ConsumeBool()) {
+      DataArray a;
+      a.type = ScalarType::String;
+      a.name = "f" + std::to_string(index++);
+      for (uint64_t t = 0; t < tuples; ++t) {
+        const std::vector<uint8_t> b = in.ConsumeBytes<uint8_t>(in.ConsumeIntegralInRange<size_t>(0, 40));
+        a.strings.emplace_back(b.begin(), b.end());
+      }
+      mesh.fieldData.push_back(std::move(a));
+    } else {
+      mesh.fieldData.push_back(makeArray(in, tuples, index++));
+    }
+  }
   std::vector<uint8_t> bytes;
   const gatun::Status encoded = gatun::encode(mesh, options, bytes);
   if (!encoded.isOk()) return 0; // refused cleanly: not this target's business
