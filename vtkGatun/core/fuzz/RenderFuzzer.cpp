@@ -1,0 +1,143 @@
+// libFuzzer target: the streaming ray caster against the float64 reference renderer (the tests'
+// oracle, test/ReferenceRenderer.h) on scenes made from the input. The unit tests fix their
+// hard cases by hand; here the input chooses the lattice (uneven spacing, holes: non-convex
+// meshes, several segments per ray), the point scalar, transfer functions whose opacity nodes
+// are not colour nodes, and the camera (parallel or perspective, anywhere: outside, inside, near
+// plane cutting the mesh). The engine must stream the file to an image within 1/255 of the
+// reference's envelope (which holds both answers at a silhouette), finite, with no ray dropped.
+#include "../test/ImageCompare.h"
+#include "../test/ReferenceRenderer.h"
+#include "../test/RenderMeshes.h"
+#include "gatun/Gatun.h"
+
+#include <fuzzer/FuzzedDataProvider.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+namespace {
+
+using namespace gatun;
+using namespace gatun::testing;
+
+/// cells + 1 increasing coordinates from 0, each step in [0.25, 1].
+std::vector<double> axis(FuzzedDataProvider& in) {
+  const int cells = in.ConsumeIntegralInRange<int>(1, 4);
+  std::vector<double> x{0.0};
+  for (int c = 0; c < cells; ++c) x.push_back(x.back() + 0.25 + 0.75 * in.ConsumeProbability<double>());
+  return x;
+}
+
+/// Increasing nodes in [0, 1], the first at 0 and the last at 1 (so the scalar's range is covered).
+std::vector<double> nodes(FuzzedDataProvider& in) {
+  std::vector<double> x{0.0, 1.0};
+  for (int n = in.ConsumeIntegralInRange<int>(0, 2); n > 0; --n) x.push_back(in.ConsumeProbability<double>());
+  std::sort(x.begin(), x.end());
+  x.erase(std::unique(x.begin(), x.end()), x.end());
+  return x;
+}
+
+std::array<double, 3> unitVector(FuzzedDataProvider& in) {
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    std::array<double, 3> d;
+    for (double& c : d) c = 2 * in.ConsumeProbability<double>() - 1;
+    const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (n > 0.1) return {d[0] / n, d[1] / n, d[2] / n};
+  }
+  return {0.48, 0.6, 0.64};
+}
+
+[[noreturn]] void fail(const char* what, const Camera& c) {
+  std::fprintf(stderr, "render: %s; camera %s eye (%.17g %.17g %.17g) focal (%.17g %.17g %.17g)\n", what,
+               c.parallel ? "parallel" : "perspective", c.position[0], c.position[1], c.position[2], c.focalPoint[0],
+               c.focalPoint[1], c.focalPoint[2]);
+  __builtin_trap();
+}
+
+} // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  FuzzedDataProvider in(data, size);
+  // The mesh: a lattice with uneven spacing and, maybe, cells left out.
+  LatticeSpec spec;
+  spec.xs = axis(in);
+  spec.ys = axis(in);
+  spec.zs = axis(in);
+  const uint64_t holes = in.ConsumeBool() ? in.ConsumeIntegral<uint64_t>() : 0;
+  spec.keepCell = [&](int i, int j, int k) { return ((holes >> ((i + 4 * j + 16 * k) % 64)) & 1) == 0; };
+  Mesh mesh = axisLattice(spec);
+  if (mesh.tetCount() == 0) return 0;
+  DataArray s;
+  s.name = "s";
+  s.type = ScalarType::Float64;
+  std::vector<double> values(size_t(mesh.pointCount()));
+  for (double& v : values) v = in.ConsumeProbability<double>();
+  s.bytes.resize(values.size() * sizeof(double));
+  std::memcpy(s.bytes.data(), values.data(), s.bytes.size());
+  mesh.pointData.arrays.push_back(s);
+  // Transfer functions: colour and opacity nodes apart.
+  TransferFunction tf;
+  tf.colorX = nodes(in);
+  for (size_t n = 0; n < tf.colorX.size(); ++n)
+    tf.colorRGB.push_back({in.ConsumeProbability<double>(), in.ConsumeProbability<double>(), in.ConsumeProbability<double>()});
+  tf.opacityX = nodes(in);
+  for (size_t n = 0; n < tf.opacityX.size(); ++n) tf.opacity.push_back(in.ConsumeProbability<double>());
+  double radius = 0;
+  const std::array<double, 3> centre{spec.xs.back() / 2, spec.ys.back() / 2, spec.zs.back() / 2};
+  for (double c : centre) radius += c * c;
+  radius = std::sqrt(radius);
+  tf.unitDistance = radius * (0.02 + 2 * in.ConsumeProbability<double>());
+  // The camera: anywhere from inside the mesh to well outside it, looking near its centre.
+  Camera cam;
+  const std::array<double, 3> dir = unitVector(in), up = unitVector(in);
+  const double dist = radius * (0.05 + 4 * in.ConsumeProbability<double>());
+  for (int k = 0; k < 3; ++k) {
+    cam.focalPoint[k] = centre[size_t(k)] + radius * 0.3 * (in.ConsumeProbability<double>() - 0.5);
+    cam.position[k] = cam.focalPoint[k] + dist * dir[size_t(k)];
+    cam.viewUp[k] = up[size_t(k)];
+  }
+  if (std::abs(dir[0] * up[0] + dir[1] * up[1] + dir[2] * up[2]) > 0.99) return 0; // no frame
+  cam.parallel = in.ConsumeIntegralInRange<int>(0, 3) == 0;
+  cam.parallelScale = radius * (0.3 + in.ConsumeProbability<double>());
+  cam.viewAngle = 20 + 60 * in.ConsumeProbability<double>();
+  cam.nearClip = radius * 1e-3 * (1 + 100 * in.ConsumeProbability<double>());
+  cam.farClip = dist + 3 * radius;
+  cam.width = 14;
+  cam.height = 11;
+  // The engine, streaming the file.
+  std::vector<uint8_t> bytes;
+  EncoderOptions eo;
+  eo.tryGenericCompressors = false;
+  eo.threads = 1;
+  if (!encode(mesh, eo, bytes).isOk()) fail("the mesh does not encode", cam);
+  TetStream stream;
+  StreamOptions so;
+  so.pointArrays = {"s"};
+  if (!stream.open(bytes.data(), bytes.size(), so).isOk()) fail("the file does not stream", cam);
+  RenderOptions ro;
+  ro.threads = in.ConsumeBool() ? 2 : 1;
+  Image image;
+  RenderCounters counters;
+  if (!renderStream(stream, ScalarSelection{}, cam, tf, ro, image, &counters).isOk()) fail("the engine failed", cam);
+  if (countNonFinite(image) != 0) fail("NaN or Inf in the image", cam);
+  if (counters.raysDropped != 0) fail("a ray was dropped", cam);
+  // The reference, with the silhouette envelope (1e-4 of a pixel either way), as the tests do.
+  const ReferenceScene scene(mesh, values, ScalarLocation::Points);
+  ReferenceOptions opt;
+  double f2 = 0;
+  for (int k = 0; k < 3; ++k) f2 += (cam.focalPoint[k] - cam.position[k]) * (cam.focalPoint[k] - cam.position[k]);
+  opt.envelopeShift = cam.parallel ? 1e-4 * 2 * cam.parallelScale / cam.height
+                                   : 1e-4 * 2 * std::tan(0.5 * cam.viewAngle * M_PI / 180) * std::sqrt(f2) / cam.height;
+  opt.threads = 1;
+  const ReferenceImage ref = renderReferenceFull(scene, cam, tf, opt);
+  const ImageErrors e = compareToRange(image, ref.lo, ref.hi);
+  if (e.maxAbsAll > 1.0 / 255) {
+    std::fprintf(stderr, "render: %s at pixel (%d, %d)\n", e.levels().c_str(), e.worstI, e.worstJ);
+    fail("more than 1/255 from the reference", cam);
+  }
+  return 0;
+}
