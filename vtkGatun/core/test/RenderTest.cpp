@@ -1084,6 +1084,47 @@ TEST(RenderStream, TransparentRegionsInside) {
     }
 }
 
+TEST(RenderStream, TransparentRegionsBehindTheEye) {
+  // Found by the render fuzzer: the eye just outside a bottom face, looking away at 80 degrees,
+  // its plane cutting the mesh, most of it transparent. Walkers were spawned on the faces of
+  // transparent tetrahedra behind the eye, where the setup starts none; walking backwards there
+  // against the readiness order, 44 of them were dropped (the image was right: nothing behind
+  // the eye is integrated). Such walkers are no longer spawned.
+  LatticeSpec spec;
+  spec.xs = {0, 0.99999995529719854};
+  spec.ys = {0, 0.99999105930328103, 1.249991059303321, 2.2499910145998374, 2.4999910145998374};
+  spec.zs = {0, 0.25};
+  Mesh m = axisLattice(spec);
+  const double s[20] = {3.55266e-15, 0.999954, 0.403922, 0.403922, 0.403922, 0.403922, 0.403922,
+                        0.403922,    0,        0,        1.52588e-05, 1, 0.231373, 0.231373,
+                        0.231373,    0.231373, 0.996096, 0.159225, 0,        0};
+  ASSERT_EQ(m.pointCount(), 20u);
+  DataArray a;
+  a.name = "s";
+  a.type = ScalarType::Float64;
+  a.bytes.resize(sizeof s);
+  std::memcpy(a.bytes.data(), s, sizeof s);
+  m.pointData.arrays.push_back(a);
+  TransferFunction tf;
+  tf.colorX = {0, 1};
+  tf.colorRGB = {{0, 2.3283064359965952e-10, 1}, {0.99617004394621844, 1.3790878595077837e-08, 0.23137254901960785}};
+  tf.opacityX = {0, 0.23137254901960785, 1};
+  tf.opacity = {0.23137254901960785, 0, 0};
+  tf.unitDistance = 0.027041551330636231;
+  Camera cam = makeCamera({0.32804591107877018, 1.0897172774257435, -0.035279243949576468},
+                          {0.29718834266882777, 1.0471838723201472, -0.077811634979771477},
+                          {-0.59241183827271104, 0.59241176769514869, -0.54598215297815034}, false, 79.999996493570507, 14, 11,
+                          0.001352077566560262, 4.1238365779220203);
+  const Case c = prepare("transparent lattice cut by the eye's plane", std::move(m));
+  CheckOptions env;
+  env.envelope = true;
+  checkView(c, "perspective 80, eye just outside, looking away", cam, tf, env); // asserts no ray dropped
+  const EngineRun run = runEngine(c.bytes, "s", false, cam, tf, Integrator::Exact, 0);
+  ASSERT_TRUE(run.status.isOk()) << run.status.message();
+  EXPECT_GT(run.counters.tetsTransparent, 0u);
+  EXPECT_EQ(run.counters.raysDropped, 0u);
+}
+
 TEST(RenderStream, BandsOfRowsGiveTheImageOfOneThread) {
   // Bands take blocks of 64 rows in turn: 300 rows in 2 bands interleave (5 blocks), in 3 and
   // 8 they do not (one block each, 38 rows in 8). Whatever the cut, every pixel gets the image

@@ -216,8 +216,14 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
       if (!X.view.crossing(i, j, ids, c, r.t)) continue;
       const double along = X.view.parallel() ? nrm[2] : nrm[0] * X.view.X(i) + nrm[1] * X.view.Y(j) + nrm[2];
       if (along == 0) continue; // in the face's plane: the ray does not enter through it
+      // A walker that could only move away from what the pixel shows (backwards from behind
+      // the ray's origin, forwards from beyond its end) would deliver nothing; the setup leaves
+      // such segments out too. Spawned all the same, behind the eye it walked against the
+      // readiness order there and was dropped.
+      const int dir = along > 0 ? 1 : -1;
+      if (dir < 0 ? r.t <= 0 : r.t >= double(X.limit[uint32_t(j) * uint32_t(X.view.width) + uint32_t(i)])) continue;
       r.face = fid;
-      r.setPixel(i, j, along > 0 ? 1 : -1);
+      r.setPixel(i, j, dir);
       addWalker(r);
       ++Spawned;
       C.peakRaysInFlight = std::max<uint64_t>(C.peakRaysInFlight, ++RaysInFlight);
