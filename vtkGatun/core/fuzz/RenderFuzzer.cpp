@@ -1,10 +1,11 @@
 // libFuzzer target: the streaming ray caster against the float64 reference renderer (the tests'
 // oracle, test/ReferenceRenderer.h) on scenes made from the input. The unit tests fix their
 // hard cases by hand; here the input chooses the lattice (uneven spacing, holes: non-convex
-// meshes, several segments per ray), the point scalar, transfer functions whose opacity nodes
-// are not colour nodes, and the camera (parallel or perspective, anywhere: outside, inside, near
-// plane cutting the mesh). The engine must stream the file to an image within 1/255 of the
-// reference's envelope (which holds both answers at a silhouette), finite, with no ray dropped.
+// meshes, several segments per ray; points jittered; offsets of 1e6 and 1e9), the point
+// scalar, transfer functions whose opacity nodes are not colour nodes, and the camera
+// (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh). The engine
+// must stream the file to an image within 1/255 of the reference's envelope (which holds both
+// answers at a silhouette), finite, with no ray dropped.
 #include "../test/ImageCompare.h"
 #include "../test/ReferenceRenderer.h"
 #include "../test/RenderMeshes.h"
@@ -71,6 +72,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   spec.keepCell = [&](int i, int j, int k) { return ((holes >> ((i + 4 * j + 16 * k) % 64)) & 1) == 0; };
   Mesh mesh = axisLattice(spec);
   if (mesh.tetCount() == 0) return 0;
+  // Maybe every point moved by up to 8% of the smallest step (no longer axis aligned; small
+  // enough that the tetrahedra still tile the lattice's domain, as the reference assumes).
+  if (in.ConsumeBool()) {
+    double step = 1;
+    for (const auto* a : {&spec.xs, &spec.ys, &spec.zs})
+      for (size_t i = 1; i < a->size(); ++i) step = std::min(step, (*a)[i] - (*a)[i - 1]);
+    double* xyz = mesh.points.data<double>();
+    for (size_t c = 0; c < 3 * size_t(mesh.pointCount()); ++c) xyz[c] += 0.08 * step * (2 * in.ConsumeProbability<double>() - 1);
+  }
   DataArray s;
   s.name = "s";
   s.type = ScalarType::Float64;
@@ -108,6 +118,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   cam.farClip = dist + 3 * radius;
   cam.width = 14;
   cam.height = 11;
+  // Maybe far from the origin, with cells of about one unit (double coordinates: 1e9 leaves
+  // them seven decimal digits).
+  const int far = in.ConsumeIntegralInRange<int>(0, 5);
+  if (far >= 4) {
+    const std::array<double, 3> d{far == 4 ? 1e6 : 1e9, far == 4 ? -2e6 : 1e9, far == 4 ? 3e6 : -1e9};
+    translateMesh(mesh, d);
+    cam = translateCamera(cam, d);
+  }
   // The engine, streaming the file.
   std::vector<uint8_t> bytes;
   EncoderOptions eo;
