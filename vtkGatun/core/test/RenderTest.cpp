@@ -1125,6 +1125,58 @@ TEST(RenderStream, TransparentRegionsBehindTheEye) {
   EXPECT_EQ(run.counters.raysDropped, 0u);
 }
 
+TEST(RenderStream, TransparentRegionsBehindTheOrigin) {
+  // Found by the render fuzzer: a parallel view from inside one cell (cell scalars, one of its
+  // five tetrahedra transparent, the others all but). Pixel lines whose segment lies wholly
+  // behind the rays' origin get no walkers from the setup, but walkers were spawned on them at
+  // the transparent tetrahedron's faces; with no walker coming from the segment's far end they
+  // walked into tetrahedra processed from there, and 17 were dropped. No walker is spawned on
+  // a segment the setup left out (behind the origin, or beyond the far plane or opaque depth).
+  LatticeSpec spec;
+  spec.xs = {0, 0.69705882352941173};
+  spec.ys = {0, 0.25};
+  spec.zs = {0, 0.279296875};
+  Mesh m = axisLattice(spec);
+  ASSERT_EQ(m.tetCount(), 5u);
+  const double c[5] = {0.86274509803856914, 3.5855919122695923e-08, 5.9604644775390625e-08, 0, 3.552904316020053e-08};
+  DataArray a;
+  a.name = "c";
+  a.type = ScalarType::Float64;
+  a.bytes.resize(sizeof c);
+  std::memcpy(a.bytes.data(), c, sizeof c);
+  m.cellData.arrays.push_back(a);
+  TransferFunction tf;
+  tf.colorX = {0, 0.59606993198394775, 0.99999999999999956, 1};
+  tf.colorRGB = {{0.86274509803921573, 0.86274509803921573, 0.86273193359375},
+                 {0, 0, 0},
+                 {5.142361510029024e-08, 0, 0},
+                 {0, 8.2198787706988519e-16, 0.23137254901960702}};
+  tf.opacityX = {0, 1};
+  tf.opacity = {0, 1.3790878595077837e-08};
+  tf.unitDistance = 0.19103501227754718;
+  const Camera cam = makeCamera({0.27151426499598597, 0.071956012792734655, 0.086604450292734655},
+                                {0.28917044166221861, 0.065641029897512762, 0.080289467397512762},
+                                {-0.57735026918920862, -0.57735026918983434, -0.57735026918983434}, true,
+                                0.11871794020497448, 14, 11, 0.00039572646734991495, 1.2069657254172406);
+  const Case k = prepare("one cell, one tetrahedron transparent", std::move(m), true);
+  CheckOptions env;
+  env.envelope = true;
+  checkView(k, "parallel from inside", cam, tf, env); // two threads; asserts no ray dropped
+  TetStream stream;
+  StreamOptions so;
+  so.cellArrays = {"c"};
+  ASSERT_TRUE(stream.open(k.bytes.data(), k.bytes.size(), so).isOk());
+  ScalarSelection sel;
+  sel.cellData = true;
+  RenderOptions ro;
+  ro.threads = 1;
+  Image image;
+  RenderCounters counters;
+  ASSERT_TRUE(renderStream(stream, sel, cam, tf, ro, image, &counters).isOk());
+  EXPECT_EQ(counters.tetsTransparent, 1u);
+  EXPECT_EQ(counters.raysDropped, 0u);
+}
+
 TEST(RenderStream, BandsOfRowsGiveTheImageOfOneThread) {
   // Bands take blocks of 64 rows in turn: 300 rows in 2 bands interleave (5 blocks), in 3 and
   // 8 they do not (one block each, 38 rows in 8). Whatever the cut, every pixel gets the image

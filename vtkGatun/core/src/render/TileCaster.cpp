@@ -3,6 +3,7 @@
 #include "TetTopology.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 namespace gatun {
@@ -69,7 +70,10 @@ void TileCaster::setup(const Crossing* crossings, const std::vector<size_t>& row
         // the integration is clipped to [0, limit]. Rays then never start or end inside a
         // tetrahedron, which the readiness argument needs.
         for (const Crossing* k = i; k + 1 < j; k += 2) {
-          if (k[1].t <= 0 || k[0].t >= lim) continue; // wholly behind the origin or beyond the limit
+          if (k[1].t <= 0 || k[0].t >= lim) { // wholly behind the origin or beyond the limit
+            if (dir > 0) skipSegment(i->pixel, k[0].t, k[1].t, lim);
+            continue;
+          }
           addRay(dir > 0 ? k[0] : k[1], dir);
         }
         i = j;
@@ -79,6 +83,20 @@ void TileCaster::setup(const Crossing* crossings, const std::vector<size_t>& row
   RaysInFlight = Rays.size();
   C.segments = Rays.size() / 2;
   sample(); // every walker is in flight now: often the peak
+}
+
+/// A segment of pixel `pixel`'s line the setup starts no walkers on, [t0, t1]: wholly behind
+/// the ray's origin (t1 <= 0) or beyond its limit (t0 >= lim). No walker may be spawned on it
+/// either (see spawn()): those segments are the ones up to the pixel's Skipped.first and from
+/// its Skipped.second on (the segments along a line are disjoint and in order). Kept only once
+/// some pixel of the band has one: the eye's plane or the near plane cutting the mesh, opaque
+/// geometry in front of it.
+void TileCaster::skipSegment(uint32_t pixel, double t0, double t1, double lim) {
+  if (Skipped.empty()) Skipped.assign(size_t(Band.rows().size()) * size_t(X.view.width), {-HUGE_VAL, HUGE_VAL});
+  const uint32_t W = uint32_t(X.view.width);
+  std::pair<double, double>& s = Skipped[size_t(Band.local(int(pixel / W))) * W + pixel % W];
+  if (t1 <= 0) s.first = std::max(s.first, t1);
+  else if (t0 >= lim) s.second = std::min(s.second, t0);
 }
 
 // ---- faces and tetrahedra -----------------------------------------------------------------
@@ -222,6 +240,12 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
       // readiness order there and was dropped.
       const int dir = along > 0 ? 1 : -1;
       if (dir < 0 ? r.t <= 0 : r.t >= double(X.limit[uint32_t(j) * uint32_t(X.view.width) + uint32_t(i)])) continue;
+      // Nor on a segment the setup left out: with no walker from its far end, this one would
+      // walk on alone into tetrahedra processed from that end, and be dropped.
+      if (!Skipped.empty()) {
+        const std::pair<double, double>& s = Skipped[size_t(Band.local(j)) * size_t(X.view.width) + size_t(i)];
+        if (r.t <= s.first || r.t >= s.second) continue;
+      }
       r.face = fid;
       r.setPixel(i, j, dir);
       addWalker(r);
@@ -636,6 +660,7 @@ void TileCaster::buildRuns() {
   Rays.release(); // composited: only the runs are needed now
   RayNext.release();
   Ends.release();
+  Skipped = {}; // no walker is spawned any more
 }
 
 // ---- output -------------------------------------------------------------------------------
@@ -662,7 +687,8 @@ void TileCaster::composeRow(int j, Image& image, SegmentImage* out, uint32_t& ne
 uint64_t TileCaster::bytes() const {
   return Rays.bytesUsed() + RayNext.bytesUsed() + Ends.bytesUsed() + Taker.bytesUsed() +
          Faces.bytes() + Tets.bytes() + Shapes.bytes() +
-         TokenFace.capacity() * 4 + (FreeFaces.capacity() + FreeTets.capacity() + Queue.capacity()) * 4;
+         TokenFace.capacity() * 4 + (FreeFaces.capacity() + FreeTets.capacity() + Queue.capacity()) * 4 +
+         Skipped.capacity() * sizeof(Skipped[0]);
 }
 
 void TileCaster::sample() {

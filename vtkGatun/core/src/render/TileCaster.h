@@ -208,6 +208,7 @@ private:
   uint32_t imagePixel(const SubRay& r) const { return uint32_t(r.j()) * uint32_t(X.view.width) + uint32_t(r.i()); }
   void endAttached(uint32_t face);
   void spawn(uint32_t face, uint32_t into, int k); // walkers on face k of tetrahedron `into`, entering it
+  void skipSegment(uint32_t pixel, double t0, double t1, double lim);
   void buildRuns();
   /// The face of g the ray (X, Y) leaves by, having entered by the faces in `entry`, with the
   /// weights of its exit point there; sd gets the ray's six sides.
@@ -233,6 +234,9 @@ private:
   };
   PageArray<PixelTaken> Taker;
   std::vector<uint32_t> PixelRuns;     // per band pixel: first run (after finish())
+  /// Per band pixel, once some segment is left out (skipSegment): no walker is spawned at or
+  /// below first, or at or above second.
+  std::vector<std::pair<double, double>> Skipped;
   PageArray<double> RunEntry;          // per run: where it starts along the ray
   PageArray<Rgba4> RunColour;
   ChunkedArray<LiveFace> Faces;
