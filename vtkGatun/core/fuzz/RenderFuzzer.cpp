@@ -1,8 +1,8 @@
 // libFuzzer target: the streaming ray caster against the float64 reference renderer (the tests'
 // oracle, test/ReferenceRenderer.h) on scenes made from the input. The unit tests fix their
 // hard cases by hand; here the input chooses the lattice (uneven spacing, holes: non-convex
-// meshes, several segments per ray; points jittered; offsets of 1e6 and 1e9), the point
-// scalar, transfer functions whose opacity nodes are not colour nodes, and the camera
+// meshes, several segments per ray; points jittered; offsets of 1e6 and 1e9), the point or
+// cell scalar, transfer functions whose opacity nodes are not colour nodes, and the camera
 // (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh). The engine
 // must stream the file to an image within 1/255 of the reference's envelope (which holds both
 // answers at a silhouette), finite, with no ray dropped.
@@ -81,14 +81,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     double* xyz = mesh.points.data<double>();
     for (size_t c = 0; c < 3 * size_t(mesh.pointCount()); ++c) xyz[c] += 0.08 * step * (2 * in.ConsumeProbability<double>() - 1);
   }
+  // The scalar: per point (linear in each tetrahedron) or per cell (constant in each).
+  const bool cells = in.ConsumeIntegralInRange<int>(0, 3) == 0;
   DataArray s;
   s.name = "s";
   s.type = ScalarType::Float64;
-  std::vector<double> values(size_t(mesh.pointCount()));
+  std::vector<double> values(size_t(cells ? mesh.tetCount() : mesh.pointCount()));
   for (double& v : values) v = in.ConsumeProbability<double>();
   s.bytes.resize(values.size() * sizeof(double));
   std::memcpy(s.bytes.data(), values.data(), s.bytes.size());
-  mesh.pointData.arrays.push_back(s);
+  (cells ? mesh.cellData : mesh.pointData).arrays.push_back(s);
   // Transfer functions: colour and opacity nodes apart.
   TransferFunction tf;
   tf.colorX = nodes(in);
@@ -134,17 +136,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!encode(mesh, eo, bytes).isOk()) fail("the mesh does not encode", cam);
   TetStream stream;
   StreamOptions so;
-  so.pointArrays = {"s"};
+  (cells ? so.cellArrays : so.pointArrays) = {"s"};
   if (!stream.open(bytes.data(), bytes.size(), so).isOk()) fail("the file does not stream", cam);
   RenderOptions ro;
   ro.threads = in.ConsumeBool() ? 2 : 1;
   Image image;
   RenderCounters counters;
-  if (!renderStream(stream, ScalarSelection{}, cam, tf, ro, image, &counters).isOk()) fail("the engine failed", cam);
+  ScalarSelection scalar;
+  scalar.cellData = cells;
+  if (!renderStream(stream, scalar, cam, tf, ro, image, &counters).isOk()) fail("the engine failed", cam);
   if (countNonFinite(image) != 0) fail("NaN or Inf in the image", cam);
   if (counters.raysDropped != 0) fail("a ray was dropped", cam);
   // The reference, with the silhouette envelope (1e-4 of a pixel either way), as the tests do.
-  const ReferenceScene scene(mesh, values, ScalarLocation::Points);
+  const ReferenceScene scene(mesh, values, cells ? ScalarLocation::Cells : ScalarLocation::Points);
   ReferenceOptions opt;
   double f2 = 0;
   for (int k = 0; k < 3; ++k) f2 += (cam.focalPoint[k] - cam.position[k]) * (cam.focalPoint[k] - cam.position[k]);
