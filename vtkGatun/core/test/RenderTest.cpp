@@ -1087,9 +1087,9 @@ TEST(RenderStream, TransparentRegionsInside) {
 TEST(RenderStream, TransparentRegionsBehindTheEye) {
   // Found by the render fuzzer: the eye just outside a bottom face, looking away at 80 degrees,
   // its plane cutting the mesh, most of it transparent. Walkers were spawned on the faces of
-  // transparent tetrahedra behind the eye, where the setup starts none; walking backwards there
-  // against the readiness order, 44 of them were dropped (the image was right: nothing behind
-  // the eye is integrated). Such walkers are no longer spawned.
+  // transparent tetrahedra behind the eye, on segments where the setup starts none; 44 of them
+  // were dropped (the image was right: nothing behind the eye is integrated). No walker is
+  // spawned on such a segment any more.
   LatticeSpec spec;
   spec.xs = {0, 0.99999995529719854};
   spec.ys = {0, 0.99999105930328103, 1.249991059303321, 2.2499910145998374, 2.4999910145998374};
@@ -1174,6 +1174,55 @@ TEST(RenderStream, TransparentRegionsBehindTheOrigin) {
   RenderCounters counters;
   ASSERT_TRUE(renderStream(stream, sel, cam, tf, ro, image, &counters).isOk());
   EXPECT_EQ(counters.tetsTransparent, 1u);
+  EXPECT_EQ(counters.raysDropped, 0u);
+}
+
+TEST(RenderStream, TransparentRegionsAcrossTheOrigin) {
+  // Found by the render fuzzer (against a first fix of the two tests above, which spawned no
+  // walker that could deliver nothing): a parallel view from inside, a segment from behind the
+  // rays' origin to just past it, cut by transparent tetrahedra. The run behind the origin
+  // needs its spawned back walker although it delivers nothing: without it the front walker
+  // from the boundary walked on into tetrahedra processed from the other end, and was dropped.
+  LatticeSpec spec;
+  spec.xs = {0, 0.25011444091796875, 1.2471961082774214};
+  spec.ys = {0, 0.25001130998134613};
+  spec.zs = {0, 0.9970703125};
+  Mesh m = axisLattice(spec);
+  ASSERT_EQ(m.tetCount(), 10u);
+  const double c[10] = {0, 0, 2.3101520696400257e-10, 0.0039062500008988366, 3.0517578125e-05, 0, 0, 0, 0, 0};
+  DataArray a;
+  a.name = "c";
+  a.type = ScalarType::Float64;
+  a.bytes.resize(sizeof c);
+  std::memcpy(a.bytes.data(), c, sizeof c);
+  m.cellData.arrays.push_back(a);
+  TransferFunction tf;
+  tf.colorX = {0, 1};
+  tf.colorRGB = {{0, 0, 0}, {0, 3.3040237212844659e-13, 0}};
+  tf.opacityX = {0, 1};
+  tf.opacity = {0, 1.0591394761029374e-05};
+  tf.unitDistance = 1.1395842893171009;
+  const Camera cam = makeCamera({0.47905381774852773, 0.027117545347947452, 0.40064704660727435},
+                                {0.50238188112225624, 0.003789481974218592, 0.37731898323354551},
+                                {-0.57434330803698075, -0.57884789215869914, -0.57884789215869914}, true,
+                                0.24243234603290895, 14, 11, 0.00080810782010969648, 2.4647288513345744);
+  const Case k = prepare("two cells, seven tetrahedra transparent", std::move(m), true);
+  CheckOptions env;
+  env.envelope = true;
+  checkView(k, "parallel from inside", cam, tf, env); // two threads; asserts no ray dropped
+  TetStream stream;
+  StreamOptions so;
+  so.cellArrays = {"c"};
+  ASSERT_TRUE(stream.open(k.bytes.data(), k.bytes.size(), so).isOk());
+  ScalarSelection sel;
+  sel.cellData = true;
+  RenderOptions ro;
+  ro.threads = 1;
+  Image image;
+  RenderCounters counters;
+  ASSERT_TRUE(renderStream(stream, sel, cam, tf, ro, image, &counters).isOk());
+  EXPECT_EQ(counters.tetsTransparent, 7u);
+  EXPECT_GT(counters.raysSpawned, 0u);
   EXPECT_EQ(counters.raysDropped, 0u);
 }
 

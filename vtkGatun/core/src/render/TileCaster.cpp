@@ -234,14 +234,12 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
       if (!X.view.crossing(i, j, ids, c, r.t)) continue;
       const double along = X.view.parallel() ? nrm[2] : nrm[0] * X.view.X(i) + nrm[1] * X.view.Y(j) + nrm[2];
       if (along == 0) continue; // in the face's plane: the ray does not enter through it
-      // A walker that could only move away from what the pixel shows (backwards from behind
-      // the ray's origin, forwards from beyond its end) would deliver nothing; the setup leaves
-      // such segments out too. Spawned all the same, behind the eye it walked against the
-      // readiness order there and was dropped.
+      // None on a segment the setup left out (wholly behind the rays' origin or beyond their
+      // end): with no walker from the segment's far end, this one would walk on alone into
+      // tetrahedra processed from that end, and be dropped. On a segment that is walked, every
+      // run needs its walkers at both ends, also where they would deliver nothing (behind the
+      // origin): one arriving from the other end meets them, or is dropped.
       const int dir = along > 0 ? 1 : -1;
-      if (dir < 0 ? r.t <= 0 : r.t >= double(X.limit[uint32_t(j) * uint32_t(X.view.width) + uint32_t(i)])) continue;
-      // Nor on a segment the setup left out: with no walker from its far end, this one would
-      // walk on alone into tetrahedra processed from that end, and be dropped.
       if (!Skipped.empty()) {
         const std::pair<double, double>& s = Skipped[size_t(Band.local(j)) * size_t(X.view.width) + size_t(i)];
         if (r.t <= s.first || r.t >= s.second) continue;
