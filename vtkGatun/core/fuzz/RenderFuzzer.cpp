@@ -2,10 +2,11 @@
 // oracle, test/ReferenceRenderer.h) on scenes made from the input. The unit tests fix their
 // hard cases by hand; here the input chooses the lattice (uneven spacing, holes: non-convex
 // meshes, several segments per ray; points jittered; offsets of 1e6 and 1e9), the point or
-// cell scalar, transfer functions whose opacity nodes are not colour nodes, and the camera
-// (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh). The engine
-// must stream the file to an image within 1/255 of the reference's envelope (which holds both
-// answers at a silhouette), finite, with no ray dropped.
+// cell scalar, transfer functions whose opacity nodes are not colour nodes, the camera
+// (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh), and maybe
+// an opaque depth per pixel. The engine must stream the file to an image within 1/255 of the
+// reference's envelope (which holds both answers at a silhouette), finite, with no ray dropped.
+// In its first hour it found two ways walkers were dropped (RenderTest TransparentRegions*).
 #include "../test/ImageCompare.h"
 #include "../test/ReferenceRenderer.h"
 #include "../test/RenderMeshes.h"
@@ -140,6 +141,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!stream.open(bytes.data(), bytes.size(), so).isOk()) fail("the file does not stream", cam);
   RenderOptions ro;
   ro.threads = in.ConsumeBool() ? 2 : 1;
+  // Sometimes opaque geometry in front of parts of the mesh (a depth per pixel, as the mapper
+  // reads it from the depth buffer): segments beyond it are left out. The reference has no
+  // such depth, so then only the image's finiteness and the walkers are checked.
+  const bool opaque = in.ConsumeIntegralInRange<int>(0, 3) == 0;
+  if (opaque)
+    for (int p = 0; p < cam.width * cam.height; ++p)
+      ro.depthLimit.push_back(float(in.ConsumeProbability<double>() * (dist + 2 * radius)));
   Image image;
   RenderCounters counters;
   ScalarSelection scalar;
@@ -147,6 +155,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!renderStream(stream, scalar, cam, tf, ro, image, &counters).isOk()) fail("the engine failed", cam);
   if (countNonFinite(image) != 0) fail("NaN or Inf in the image", cam);
   if (counters.raysDropped != 0) fail("a ray was dropped", cam);
+  if (opaque) return 0;
   // The reference, with the silhouette envelope (1e-4 of a pixel either way), as the tests do.
   const ReferenceScene scene(mesh, values, cells ? ScalarLocation::Cells : ScalarLocation::Points);
   ReferenceOptions opt;
