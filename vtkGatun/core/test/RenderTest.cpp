@@ -1084,45 +1084,71 @@ TEST(RenderStream, TransparentRegionsInside) {
     }
 }
 
+// The fuzzers' scenes below: a lattice with one Float64 scalar "s" (points) or "c" (cells).
+Mesh latticeWith(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& zs,
+                 const std::vector<double>& values, bool cell) {
+  LatticeSpec spec;
+  spec.xs = xs;
+  spec.ys = ys;
+  spec.zs = zs;
+  Mesh m = axisLattice(spec);
+  EXPECT_EQ(values.size(), cell ? m.tetCount() : m.pointCount());
+  DataArray a;
+  a.name = cell ? "c" : "s";
+  a.type = ScalarType::Float64;
+  a.bytes.resize(values.size() * sizeof(double));
+  std::memcpy(a.bytes.data(), values.data(), a.bytes.size());
+  (cell ? m.cellData : m.pointData).arrays.push_back(a);
+  return m;
+}
+
+// checkView with the silhouette envelope (two threads; it asserts that no ray is dropped), then
+// the same render on one thread: its counters.
+RenderCounters checkOnTwoThreadsAndOne(const Case& c, const std::string& view, const Camera& cam, const TransferFunction& tf) {
+  CheckOptions env;
+  env.envelope = true;
+  checkView(c, view, cam, tf, env);
+  TetStream stream;
+  StreamOptions so;
+  (c.cell ? so.cellArrays : so.pointArrays) = {c.cell ? "c" : "s"};
+  RenderCounters counters;
+  EXPECT_TRUE(stream.open(c.bytes.data(), c.bytes.size(), so).isOk());
+  ScalarSelection sel;
+  sel.cellData = c.cell;
+  RenderOptions ro;
+  ro.threads = 1;
+  Image image;
+  EXPECT_TRUE(renderStream(stream, sel, cam, tf, ro, image, &counters).isOk());
+  return counters;
+}
+
 TEST(RenderStream, TransparentRegionsBehindTheEye) {
   // Found by the render fuzzer: the eye just outside a bottom face, looking away at 80 degrees,
   // its plane cutting the mesh, most of it transparent. Walkers were spawned on the faces of
   // transparent tetrahedra behind the eye, on segments where the setup starts none; 44 of them
   // were dropped (the image was right: nothing behind the eye is integrated). No walker is
   // spawned on such a segment any more.
-  LatticeSpec spec;
-  spec.xs = {0, 0.99999995529719854};
-  spec.ys = {0, 0.99999105930328103, 1.249991059303321, 2.2499910145998374, 2.4999910145998374};
-  spec.zs = {0, 0.25};
-  Mesh m = axisLattice(spec);
-  const double s[20] = {3.55266e-15, 0.999954, 0.403922, 0.403922, 0.403922, 0.403922, 0.403922,
-                        0.403922,    0,        0,        1.52588e-05, 1, 0.231373, 0.231373,
-                        0.231373,    0.231373, 0.996096, 0.159225, 0,        0};
-  ASSERT_EQ(m.pointCount(), 20u);
-  DataArray a;
-  a.name = "s";
-  a.type = ScalarType::Float64;
-  a.bytes.resize(sizeof s);
-  std::memcpy(a.bytes.data(), s, sizeof s);
-  m.pointData.arrays.push_back(a);
+  const Case c = prepare("transparent lattice cut by the eye's plane",
+                         latticeWith({0, 0.99999995529719854},
+                                     {0, 0.99999105930328103, 1.249991059303321, 2.2499910145998374, 2.4999910145998374},
+                                     {0, 0.25},
+                                     {3.55266e-15, 0.999954, 0.403922, 0.403922, 0.403922, 0.403922, 0.403922,
+                                      0.403922, 0, 0, 1.52588e-05, 1, 0.231373, 0.231373, 0.231373, 0.231373,
+                                      0.996096, 0.159225, 0, 0},
+                                     false));
   TransferFunction tf;
   tf.colorX = {0, 1};
   tf.colorRGB = {{0, 2.3283064359965952e-10, 1}, {0.99617004394621844, 1.3790878595077837e-08, 0.23137254901960785}};
   tf.opacityX = {0, 0.23137254901960785, 1};
   tf.opacity = {0.23137254901960785, 0, 0};
   tf.unitDistance = 0.027041551330636231;
-  Camera cam = makeCamera({0.32804591107877018, 1.0897172774257435, -0.035279243949576468},
-                          {0.29718834266882777, 1.0471838723201472, -0.077811634979771477},
-                          {-0.59241183827271104, 0.59241176769514869, -0.54598215297815034}, false, 79.999996493570507, 14, 11,
-                          0.001352077566560262, 4.1238365779220203);
-  const Case c = prepare("transparent lattice cut by the eye's plane", std::move(m));
-  CheckOptions env;
-  env.envelope = true;
-  checkView(c, "perspective 80, eye just outside, looking away", cam, tf, env); // asserts no ray dropped
-  const EngineRun run = runEngine(c.bytes, "s", false, cam, tf, Integrator::Exact, 0);
-  ASSERT_TRUE(run.status.isOk()) << run.status.message();
-  EXPECT_GT(run.counters.tetsTransparent, 0u);
-  EXPECT_EQ(run.counters.raysDropped, 0u);
+  const Camera cam = makeCamera({0.32804591107877018, 1.0897172774257435, -0.035279243949576468},
+                                {0.29718834266882777, 1.0471838723201472, -0.077811634979771477},
+                                {-0.59241183827271104, 0.59241176769514869, -0.54598215297815034}, false,
+                                79.999996493570507, 14, 11, 0.001352077566560262, 4.1238365779220203);
+  const RenderCounters k = checkOnTwoThreadsAndOne(c, "perspective 80, eye just outside, looking away", cam, tf);
+  EXPECT_GT(k.tetsTransparent, 0u);
+  EXPECT_EQ(k.raysDropped, 0u);
 }
 
 TEST(RenderStream, TransparentRegionsBehindTheOrigin) {
@@ -1132,19 +1158,12 @@ TEST(RenderStream, TransparentRegionsBehindTheOrigin) {
   // the transparent tetrahedron's faces; with no walker coming from the segment's far end they
   // walked into tetrahedra processed from there, and 17 were dropped. No walker is spawned on
   // a segment the setup left out (behind the origin, or beyond the far plane or opaque depth).
-  LatticeSpec spec;
-  spec.xs = {0, 0.69705882352941173};
-  spec.ys = {0, 0.25};
-  spec.zs = {0, 0.279296875};
-  Mesh m = axisLattice(spec);
-  ASSERT_EQ(m.tetCount(), 5u);
-  const double c[5] = {0.86274509803856914, 3.5855919122695923e-08, 5.9604644775390625e-08, 0, 3.552904316020053e-08};
-  DataArray a;
-  a.name = "c";
-  a.type = ScalarType::Float64;
-  a.bytes.resize(sizeof c);
-  std::memcpy(a.bytes.data(), c, sizeof c);
-  m.cellData.arrays.push_back(a);
+  const Case c = prepare("one cell, one tetrahedron transparent",
+                         latticeWith({0, 0.69705882352941173}, {0, 0.25}, {0, 0.279296875},
+                                     {0.86274509803856914, 3.5855919122695923e-08, 5.9604644775390625e-08, 0,
+                                      3.552904316020053e-08},
+                                     true),
+                         true);
   TransferFunction tf;
   tf.colorX = {0, 0.59606993198394775, 0.99999999999999956, 1};
   tf.colorRGB = {{0.86274509803921573, 0.86274509803921573, 0.86273193359375},
@@ -1158,23 +1177,9 @@ TEST(RenderStream, TransparentRegionsBehindTheOrigin) {
                                 {0.28917044166221861, 0.065641029897512762, 0.080289467397512762},
                                 {-0.57735026918920862, -0.57735026918983434, -0.57735026918983434}, true,
                                 0.11871794020497448, 14, 11, 0.00039572646734991495, 1.2069657254172406);
-  const Case k = prepare("one cell, one tetrahedron transparent", std::move(m), true);
-  CheckOptions env;
-  env.envelope = true;
-  checkView(k, "parallel from inside", cam, tf, env); // two threads; asserts no ray dropped
-  TetStream stream;
-  StreamOptions so;
-  so.cellArrays = {"c"};
-  ASSERT_TRUE(stream.open(k.bytes.data(), k.bytes.size(), so).isOk());
-  ScalarSelection sel;
-  sel.cellData = true;
-  RenderOptions ro;
-  ro.threads = 1;
-  Image image;
-  RenderCounters counters;
-  ASSERT_TRUE(renderStream(stream, sel, cam, tf, ro, image, &counters).isOk());
-  EXPECT_EQ(counters.tetsTransparent, 1u);
-  EXPECT_EQ(counters.raysDropped, 0u);
+  const RenderCounters k = checkOnTwoThreadsAndOne(c, "parallel from inside", cam, tf);
+  EXPECT_EQ(k.tetsTransparent, 1u);
+  EXPECT_EQ(k.raysDropped, 0u);
 }
 
 TEST(RenderStream, TransparentRegionsAcrossTheOrigin) {
@@ -1183,19 +1188,13 @@ TEST(RenderStream, TransparentRegionsAcrossTheOrigin) {
   // rays' origin to just past it, cut by transparent tetrahedra. The run behind the origin
   // needs its spawned back walker although it delivers nothing: without it the front walker
   // from the boundary walked on into tetrahedra processed from the other end, and was dropped.
-  LatticeSpec spec;
-  spec.xs = {0, 0.25011444091796875, 1.2471961082774214};
-  spec.ys = {0, 0.25001130998134613};
-  spec.zs = {0, 0.9970703125};
-  Mesh m = axisLattice(spec);
-  ASSERT_EQ(m.tetCount(), 10u);
-  const double c[10] = {0, 0, 2.3101520696400257e-10, 0.0039062500008988366, 3.0517578125e-05, 0, 0, 0, 0, 0};
-  DataArray a;
-  a.name = "c";
-  a.type = ScalarType::Float64;
-  a.bytes.resize(sizeof c);
-  std::memcpy(a.bytes.data(), c, sizeof c);
-  m.cellData.arrays.push_back(a);
+  const Case c = prepare("two cells, seven tetrahedra transparent",
+                         latticeWith({0, 0.25011444091796875, 1.2471961082774214}, {0, 0.25001130998134613},
+                                     {0, 0.9970703125},
+                                     {0, 0, 2.3101520696400257e-10, 0.0039062500008988366, 3.0517578125e-05, 0, 0, 0,
+                                      0, 0},
+                                     true),
+                         true);
   TransferFunction tf;
   tf.colorX = {0, 1};
   tf.colorRGB = {{0, 0, 0}, {0, 3.3040237212844659e-13, 0}};
@@ -1206,24 +1205,10 @@ TEST(RenderStream, TransparentRegionsAcrossTheOrigin) {
                                 {0.50238188112225624, 0.003789481974218592, 0.37731898323354551},
                                 {-0.57434330803698075, -0.57884789215869914, -0.57884789215869914}, true,
                                 0.24243234603290895, 14, 11, 0.00080810782010969648, 2.4647288513345744);
-  const Case k = prepare("two cells, seven tetrahedra transparent", std::move(m), true);
-  CheckOptions env;
-  env.envelope = true;
-  checkView(k, "parallel from inside", cam, tf, env); // two threads; asserts no ray dropped
-  TetStream stream;
-  StreamOptions so;
-  so.cellArrays = {"c"};
-  ASSERT_TRUE(stream.open(k.bytes.data(), k.bytes.size(), so).isOk());
-  ScalarSelection sel;
-  sel.cellData = true;
-  RenderOptions ro;
-  ro.threads = 1;
-  Image image;
-  RenderCounters counters;
-  ASSERT_TRUE(renderStream(stream, sel, cam, tf, ro, image, &counters).isOk());
-  EXPECT_EQ(counters.tetsTransparent, 7u);
-  EXPECT_GT(counters.raysSpawned, 0u);
-  EXPECT_EQ(counters.raysDropped, 0u);
+  const RenderCounters k = checkOnTwoThreadsAndOne(c, "parallel from inside", cam, tf);
+  EXPECT_EQ(k.tetsTransparent, 7u);
+  EXPECT_GT(k.raysSpawned, 0u);
+  EXPECT_EQ(k.raysDropped, 0u);
 }
 
 TEST(RenderStream, BandsOfRowsGiveTheImageOfOneThread) {
