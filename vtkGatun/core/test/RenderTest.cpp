@@ -1211,6 +1211,28 @@ TEST(RenderStream, TransparentRegionsAcrossTheOrigin) {
   EXPECT_EQ(k.raysDropped, 0u);
 }
 
+TEST(RenderStream, ConstantFieldOnAColourStep) {
+  // A constant field (labels) exactly on a colour node, the next node an ulp above with another
+  // colour: every ray must see the first node's colour. Interpolated as a weighted sum of equal
+  // values the scalar came out an ulp above in most pixels (the render fuzzer's case: 244 levels
+  // off in 70% of them); from one value by differences it is exact.
+  for (double v : {0.76078431372549016, 0.1, 2.0 / 3}) {
+    Mesh m = boxSx(2);
+    m.pointData = AttributeSet{};
+    addPointScalar(m, "s", [v](double, double, double) { return v; });
+    const Case c = prepare("box, constant s on a colour step", std::move(m));
+    TransferFunction tf;
+    tf.colorX = {0, v, std::nextafter(v, 2.0), 1};
+    tf.colorRGB = {{1, 1, 1}, {1, 0.2, 1}, {0, 1, 0.15}, {0.1, 0.1, 1}};
+    tf.opacityX = {0, 1};
+    tf.opacity = {1, 1};
+    tf.unitDistance = 0.28;
+    checkView(c, "perspective 60 oblique", makeCamera({2.2, 1.7, 1.9}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 32, 32), tf);
+    checkView(c, "perspective 24 inside", makeCamera({0.666, 0.666, 0.605}, {0.63, 0.63, 0.63}, {-0.67, -0.32, -0.67}, false, 24, 14, 11),
+              tf);
+  }
+}
+
 TEST(RenderStream, BandsOfRowsGiveTheImageOfOneThread) {
   // Bands take blocks of 64 rows in turn: 300 rows in 2 bands interleave (5 blocks), in 3 and
   // 8 they do not (one block each, 38 rows in 8). Whatever the cut, every pixel gets the image

@@ -397,7 +397,7 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const tet::TetEdges& e, unsig
     s0 = sx = g.s[0]; // cell scalars: the tetrahedron's own value
   } else {
     s0 = scalarAt(g, sd, __builtin_ctz(entry));
-    sx = w[0] * g.s[fv[0]] + w[1] * g.s[fv[1]] + w[2] * g.s[fv[2]];
+    sx = faceScalar(g, k, w);
   }
   if (dir > 0) {
     tx = std::max(tx, ray.t);
@@ -417,12 +417,22 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const tet::TetEdges& e, unsig
   attach(r, exit);
 }
 
+/// The scalar at weights w on face k of g: from the face's first value by the differences to
+/// the other two, so that equal values give exactly that value. The sum of the weighted values
+/// can be an ulp off, and a transfer function may step right there (labels on integer nodes):
+/// the render fuzzer found a constant field on a colour node a step below the next one drawn
+/// in that next node's colour.
+double TileCaster::faceScalar(const TetShape& g, int k, const double w[3]) {
+  const int* fv = kFace[k];
+  const double s0 = g.s[fv[0]];
+  return s0 + w[1] * (g.s[fv[1]] - s0) + w[2] * (g.s[fv[2]] - s0);
+}
+
 /// The scalar where a ray with sides sd crosses face k of g, which it crosses.
 double TileCaster::scalarAt(const TetShape& g, const double sd[6], int k) const {
   double w[3];
   tet::TetEdges::faceWeights(k, sd, w);
-  const int* fv = kFace[k];
-  return w[0] * g.s[fv[0]] + w[1] * g.s[fv[1]] + w[2] * g.s[fv[2]];
+  return faceScalar(g, k, w);
 }
 
 /// Front walker fr and back walker br of one pixel, in tetrahedron tid by faces frontFace and

@@ -203,6 +203,7 @@ private:
   void advance(uint32_t ray, uint32_t tet, const tet::TetEdges& e, unsigned entry);
   void meet(uint32_t front, uint32_t back, uint32_t tet, const tet::TetEdges& e, int frontFace, int backFace);
   double scalarAt(const TetShape& g, const double sd[6], int face) const;
+  static double faceScalar(const TetShape& g, int face, const double w[3]);
   void finishRay(uint32_t ray);
   uint32_t bandPixel(const SubRay& r) const { return uint32_t(Band.local(r.j())) * uint32_t(X.view.width) + uint32_t(r.i()); }
   uint32_t imagePixel(const SubRay& r) const { return uint32_t(r.j()) * uint32_t(X.view.width) + uint32_t(r.i()); }
