@@ -6,7 +6,8 @@
 // (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh), and maybe
 // an opaque depth per pixel. The engine must stream the file to an image within 1/255 of the
 // reference's envelope (which holds both answers at a silhouette), finite, with no ray dropped.
-// In its first hour it found two ways walkers were dropped (RenderTest TransparentRegions*).
+// In its first hour it found two ways walkers were dropped (RenderTest TransparentRegions*)
+// and a scalar an ulp off on a colour step (ConstantFieldOnAColourStep).
 #include "../test/ImageCompare.h"
 #include "../test/ReferenceRenderer.h"
 #include "../test/RenderMeshes.h"
