@@ -3,9 +3,10 @@
 // hard cases by hand; here the input chooses the lattice (uneven spacing, holes: non-convex
 // meshes, several segments per ray; points jittered; offsets of 1e6 and 1e9), the point or
 // cell scalar, transfer functions whose opacity nodes are not colour nodes, the camera
-// (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh), and maybe
-// an opaque depth per pixel. The engine must stream the file to an image within 1/255 of the
-// reference's envelope (which holds both answers at a silhouette), finite, with no ray dropped.
+// (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh), maybe an
+// opaque depth per pixel, and maybe a walker budget that renders the image in slabs of rows.
+// The engine must stream the file to an image within 1/255 of the reference's envelope (which
+// holds both answers at a silhouette), finite, with no ray dropped.
 // In its first hour it found two ways walkers were dropped (RenderTest TransparentRegions*)
 // and a scalar an ulp off on a colour step (ConstantFieldOnAColourStep).
 #include "../test/ImageCompare.h"
@@ -153,7 +154,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   RenderCounters counters;
   ScalarSelection scalar;
   scalar.cellData = cells;
-  if (!renderStream(stream, scalar, cam, tf, ro, image, &counters).isOk()) fail("the engine failed", cam);
+  // Sometimes in slabs of rows, one pass over the file each (a walker budget of a few rows'
+  // worth, as for an image too large for RenderOptions::maxWalkerBytes).
+  const bool slabs = in.ConsumeIntegralInRange<int>(0, 3) == 0;
+  if (slabs) {
+    FileRenderOptions fo;
+    fo.render = ro;
+    fo.render.maxWalkerBytes = uint64_t(in.ConsumeIntegralInRange<int>(1, 40)) * 48;
+    FileRenderCounters fc;
+    if (!renderFile(bytes.data(), bytes.size(), so, scalar, cam, tf, fo, image, &fc).isOk()) fail("the engine failed", cam);
+    counters = fc.total;
+  } else if (!renderStream(stream, scalar, cam, tf, ro, image, &counters).isOk()) {
+    fail("the engine failed", cam);
+  }
   if (countNonFinite(image) != 0) fail("NaN or Inf in the image", cam);
   if (counters.raysDropped != 0) fail("a ray was dropped", cam);
   if (opaque) return 0;
