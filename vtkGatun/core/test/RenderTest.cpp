@@ -1211,6 +1211,31 @@ TEST(RenderStream, TransparentRegionsAcrossTheOrigin) {
   EXPECT_EQ(k.raysDropped, 0u);
 }
 
+TEST(RenderStream, LargeOffsetGrazingPixel) {
+  // Found by the render fuzzer: one cell at an offset of 1e9, nearly opaque, a pixel whose ray
+  // grazes a corner (0.000125 of a 0.25 edge inside the mesh). The caster displaced the eye by
+  // 64 units in the last place there, 1e-5 of this view, and that pixel came out 2 levels off
+  // the reference's envelope; with 4 units (every coordinate still moves) it is within.
+  Mesh m = latticeWith({0, 0.28235293924808502}, {0, 0.28235294117644116}, {0, 0.25},
+                       {9.0949464756281961e-13, 1, 1, 1, 0.99999618530273438}, true);
+  translateMesh(m, {1e9, 1e9, -1e9});
+  const Case c = prepare("one cell at 1e9, nearly opaque", std::move(m), true);
+  TransferFunction tf;
+  tf.colorX = {0, 1};
+  tf.colorRGB = {{0.99998887986878915, 0.39624747363218465, 0.42339130426188798},
+                 {0.41165742102783787, 5.7333832668461648e-11, 0.031872031754573982}};
+  tf.opacityX = {0, 1};
+  tf.opacity = {0.9999852180480957, 0.99999999999999656};
+  tf.unitDistance = 0.0047111183989917574;
+  const Camera cam = makeCamera({1000000000.760867, 999999999.52168632, -999999999.67867386},
+                                {1000000000.1058431, 1000000000.1765099, -999999999.9072969},
+                                {0.31297117519110679, 0.31297117532702018, 0.89671516487339564}, false, 22.588235294117649,
+                                14, 11, 0.0012516794962022574, 1.6606692066859985);
+  CheckOptions env;
+  env.envelope = true;
+  checkView(c, "perspective 23, a corner grazed", cam, tf, env);
+}
+
 TEST(RenderStream, ConstantFieldOnAColourStep) {
   // A constant field (labels) exactly on a colour node, the next node an ulp above with another
   // colour: every ray must see the first node's colour. Interpolated as a weighted sum of equal

@@ -47,12 +47,15 @@ namespace {
 constexpr double kJitterX = 0.7071067811865476e-6, kJitterY = 0.5773502691896258e-6;
 
 /// Where the caster puts a perspective eye: displaced from the camera's position in a generic
-/// direction by 2^-26 of the distance to the focal point (and by at least 64 units in the last
-/// place of the position's coordinates, which is what moves it at an offset of 1e9). From a
-/// point exactly on a mesh edge, face or vertex, the faces through it are seen edge-on by every
-/// ray, and the order in which the tetrahedra around it must be processed is undefined (walkers
-/// were dropped); displaced, the eye lies inside one tetrahedron, an ordinary case. The image
-/// changes by about 1e-8 of the view, far below a level.
+/// direction by 2^-26 of the distance to the focal point (and by at least 4 units in the last
+/// place of the position's largest coordinate, so that every coordinate moves, the direction's
+/// smallest component being 0.26: that is what moves it at an offset of 1e9). From a point
+/// exactly on a mesh edge, face or vertex, the faces through it are seen edge-on by every ray,
+/// and the order in which the tetrahedra around it must be processed is undefined (walkers were
+/// dropped); displaced, the eye lies inside one tetrahedron, an ordinary case. The image changes
+/// by about 1e-8 of the view, far below a level; at an offset of 1e9 from a view of size 1, by
+/// 5e-7 of it. (With 64 units, 1e-5 of it there: the render fuzzer found a pixel grazing a
+/// corner 2 levels off.)
 void displacedEye(const Camera& c, double eye[3]) {
   constexpr double kDirection[3] = {0.5376574, 0.2646752, 0.8004391}; // unit, no two alike
   double dist2 = 0, largest = 0;
@@ -61,7 +64,7 @@ void displacedEye(const Camera& c, double eye[3]) {
     largest = std::max(largest, std::abs(c.position[k]));
   }
   const double ulp = std::nextafter(largest, HUGE_VAL) - largest;
-  const double shift = std::max(std::sqrt(dist2) * std::ldexp(1.0, -26), 64 * ulp);
+  const double shift = std::max(std::sqrt(dist2) * std::ldexp(1.0, -26), 4 * ulp);
   for (int k = 0; k < 3; ++k) eye[k] = c.position[k] + shift * kDirection[k];
 }
 } // namespace
