@@ -1213,9 +1213,10 @@ TEST(RenderStream, TransparentRegionsAcrossTheOrigin) {
 
 TEST(RenderStream, LargeOffsetGrazingPixel) {
   // Found by the render fuzzer: one cell at an offset of 1e9, nearly opaque, a pixel whose ray
-  // grazes a corner (0.000125 of a 0.25 edge inside the mesh). The caster displaced the eye by
-  // 64 units in the last place there, 1e-5 of this view, and that pixel came out 2 levels off
-  // the reference's envelope; with 4 units (every coordinate still moves) it is within.
+  // grazes a corner (0.000125 of a 0.25 edge inside the mesh). The caster displaced the eye's
+  // own coordinates, by 64 units in their last place there (1e-5 of this view), and that pixel
+  // came out 2 levels off the reference's envelope. The move is now applied to positions
+  // relative to the eye, 2^-26 of the view at any offset.
   Mesh m = latticeWith({0, 0.28235293924808502}, {0, 0.28235294117644116}, {0, 0.25},
                        {9.0949464756281961e-13, 1, 1, 1, 0.99999618530273438}, true);
   translateMesh(m, {1e9, 1e9, -1e9});
@@ -1234,6 +1235,13 @@ TEST(RenderStream, LargeOffsetGrazingPixel) {
   CheckOptions env;
   env.envelope = true;
   checkView(c, "perspective 23, a corner grazed", cam, tf, env);
+  // And an eye exactly on a vertex at 1e9 (the lattice's vertices are exact there: multiples of
+  // 1/16): 314 walkers were dropped with the 64-unit move (the image was right).
+  const double o = 1e9;
+  const Case lattice = prepare("offset 1e9", offsetLattice(o));
+  checkView(lattice, "eye on a vertex at 1e9",
+            makeCamera({o + 0.25, o + 0.25, o + 0.3125}, {o + 0.45, o + 0.1, o + 0.05}, {0, 0, 1}, false, 60, 32, 32),
+            testTransferFunction(0.1));
 }
 
 TEST(RenderStream, ConstantFieldOnAColourStep) {

@@ -46,26 +46,22 @@ namespace {
 // what remains exact).
 constexpr double kJitterX = 0.7071067811865476e-6, kJitterY = 0.5773502691896258e-6;
 
-/// Where the caster puts a perspective eye: displaced from the camera's position in a generic
-/// direction by 2^-26 of the distance to the focal point (and by at least 4 units in the last
-/// place of the position's largest coordinate, so that every coordinate moves, the direction's
-/// smallest component being 0.26: that is what moves it at an offset of 1e9). From a point
-/// exactly on a mesh edge, face or vertex, the faces through it are seen edge-on by every ray,
-/// and the order in which the tetrahedra around it must be processed is undefined (walkers were
-/// dropped); displaced, the eye lies inside one tetrahedron, an ordinary case. The image changes
-/// by about 1e-8 of the view, far below a level; at an offset of 1e9 from a view of size 1, by
-/// 5e-7 of it. (With 64 units, 1e-5 of it there: the render fuzzer found a pixel grazing a
-/// corner 2 levels off.)
-void displacedEye(const Camera& c, double eye[3]) {
+/// How far the caster moves a perspective eye from the camera's position: 2^-26 of the distance
+/// to the focal point, in a generic direction. From a point exactly on a mesh edge, face or
+/// vertex, the faces through it are seen edge-on by every ray, and the order in which the
+/// tetrahedra around it must be processed is undefined (walkers were dropped); moved, the eye
+/// lies inside one tetrahedron, an ordinary case. The image changes by about 1e-8 of the view,
+/// far below a level. The move is applied to positions relative to the eye (ViewFrame::
+/// toCamera), where it survives whatever the offset: added to the eye's own coordinates it
+/// was lost in their rounding at an offset of 1e9 (it needed a floor of 64 units in their last
+/// place there, 1e-5 of a view of size 1, which put a pixel grazing a corner 2 levels off, and
+/// an eye on a vertex still dropped walkers).
+void eyeShift(const Camera& c, double shift[3]) {
   constexpr double kDirection[3] = {0.5376574, 0.2646752, 0.8004391}; // unit, no two alike
-  double dist2 = 0, largest = 0;
-  for (int k = 0; k < 3; ++k) {
-    dist2 += (c.focalPoint[k] - c.position[k]) * (c.focalPoint[k] - c.position[k]);
-    largest = std::max(largest, std::abs(c.position[k]));
-  }
-  const double ulp = std::nextafter(largest, HUGE_VAL) - largest;
-  const double shift = std::max(std::sqrt(dist2) * std::ldexp(1.0, -26), 4 * ulp);
-  for (int k = 0; k < 3; ++k) eye[k] = c.position[k] + shift * kDirection[k];
+  double dist2 = 0;
+  for (int k = 0; k < 3; ++k) dist2 += (c.focalPoint[k] - c.position[k]) * (c.focalPoint[k] - c.position[k]);
+  const double length = std::sqrt(dist2) * std::ldexp(1.0, -26);
+  for (int k = 0; k < 3; ++k) shift[k] = c.parallel ? 0.0 : length * kDirection[k];
 }
 } // namespace
 
@@ -74,7 +70,7 @@ ViewFrame::ViewFrame(const Camera& cam) : width(cam.width), height(cam.height) {
     Eye[k] = cam.position[k];
     F[k] = cam.focalPoint[k] - cam.position[k];
   }
-  if (!cam.parallel) displacedEye(cam, Eye); // the view direction stays the camera's
+  eyeShift(cam, Shift); // the view direction stays the camera's
   normalize(F);
   cross(F, cam.viewUp, R);
   normalize(R);

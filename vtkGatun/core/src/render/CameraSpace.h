@@ -13,7 +13,7 @@
 // exactly one of the faces around it (watertight), and the weights of its hit point on face
 // (i, j, k), side(j, k) : side(k, i) : side(i, j), are 3D barycentrics (perspective-correct).
 // (The frame is left-handed, which flips every side's sign alike; only sign agreement matters.)
-// A perspective eye is first displaced by ~1e-8 of the view (Camera.cpp, displacedEye), so that
+// A perspective eye is first displaced by ~1e-8 of the view (Camera.cpp, eyeShift), so that
 // it never lies exactly on a mesh vertex, edge or face.
 #pragma once
 #include "VectorMath.h"
@@ -36,7 +36,9 @@ class ViewFrame {
 public:
   explicit ViewFrame(const Camera& cam);
   void toCamera(const double p[3], double c[3]) const {
-    const double rel[3] = {p[0] - Eye[0], p[1] - Eye[1], p[2] - Eye[2]};
+    // Relative to the eye first (exact for nearby points however large their coordinates),
+    // then the eye's small move (Camera.cpp, eyeShift).
+    const double rel[3] = {(p[0] - Eye[0]) - Shift[0], (p[1] - Eye[1]) - Shift[1], (p[2] - Eye[2]) - Shift[2]};
     c[0] = dot(rel, R);
     c[1] = dot(rel, U);
     c[2] = dot(rel, F);
@@ -75,7 +77,7 @@ public:
   int width = 0, height = 0;
 
 private:
-  double Eye[3], R[3], U[3], F[3];
+  double Eye[3], Shift[3], R[3], U[3], F[3]; // the camera's position, the eye's move from it
   bool Parallel = false;
   double Near = 0, SX = 1, SY = 1; // half extents of the view at depth 1 (perspective) or 0
   std::vector<double> Xs, Ys;
