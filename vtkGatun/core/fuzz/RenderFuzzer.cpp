@@ -8,8 +8,8 @@
 // The engine must stream the file to an image within 1/255 of the reference's envelope (which
 // holds both answers at a silhouette), finite, with no ray dropped.
 // In its first hours it found two ways walkers were dropped (RenderTest TransparentRegions*),
-// a scalar an ulp off on a colour step (ConstantFieldOnAColourStep) and an eye displaced too
-// far at an offset of 1e9 (LargeOffsetGrazingPixel).
+// a scalar an ulp off on a colour step (ConstantFieldOnAColourStep) and an eye moved too far
+// at an offset of 1e9 (LargeOffsetGrazingPixel).
 #include "../test/ImageCompare.h"
 #include "../test/ReferenceRenderer.h"
 #include "../test/RenderMeshes.h"
