@@ -1050,12 +1050,31 @@ struct ChartPoint
   }
 };
 
-/// One frame of the core engine on the .gtn bytes (what the mapper runs, without the window).
-bool EngineFrame(const Subject& s, const Job& job, gatun::Integrator integrator, double step,
-  const std::vector<uint8_t>& bytes, gatun::Image& image, double& seconds)
+/// One frame of the core engine streaming the .gtn bytes (what the mapper runs, without the
+/// window); the stream is opened again each time, as the mapper does every frame.
+gatun::Status EngineRender(const Subject& s, const Job& job, const gatun::RenderOptions& options,
+  const std::vector<uint8_t>& bytes, gatun::Image& image, gatun::RenderCounters* counters = nullptr)
 {
   gatun::StreamOptions so;
   so.pointArrays = { s.Array };
+  gatun::TetStream stream;
+  gatun::Status st = stream.open(bytes.data(), bytes.size(), so);
+  if (st)
+  {
+    st = gatun::renderStream(stream, gatun::ScalarSelection{}, EngineCamera(job),
+      EngineTransferFunction(job), options, image, counters);
+  }
+  if (!st)
+  {
+    std::cerr << "engine: " << st.message() << "\n";
+  }
+  return st;
+}
+
+/// The best of three engine frames with this integrator, 2 threads.
+bool EngineFrame(const Subject& s, const Job& job, gatun::Integrator integrator, double step,
+  const std::vector<uint8_t>& bytes, gatun::Image& image, double& seconds)
+{
   gatun::RenderOptions options;
   options.integrator = integrator;
   options.sampleDistance = step;
@@ -1063,17 +1082,9 @@ bool EngineFrame(const Subject& s, const Job& job, gatun::Integrator integrator,
   seconds = 1e300;
   for (int repeat = 0; repeat < 3; ++repeat) // best of three: the machine is shared
   {
-    gatun::TetStream stream;
     const auto t0 = Clock::now();
-    gatun::Status st = stream.open(bytes.data(), bytes.size(), so);
-    if (st)
+    if (!EngineRender(s, job, options, bytes, image))
     {
-      st = gatun::renderStream(stream, gatun::ScalarSelection{}, EngineCamera(job),
-        EngineTransferFunction(job), options, image);
-    }
-    if (!st)
-    {
-      std::cerr << "engine: " << st.message() << "\n";
       return false;
     }
     seconds = std::min(seconds, Since(t0));
@@ -1324,19 +1335,18 @@ double ProcessCpuSeconds()
 }
 
 /// --engine-frames N: N frames of the core engine streaming the .gtn at --rounds-size, on
-/// --engine-threads threads (2), in this process and with no window, each frame's time and counters printed: what a
-/// profiler (perf record) should watch, without VTK's start-up or the child processes.
-void PrintEngineFrames(const Settings& set, const Subject& s)
+/// --engine-threads threads (2), in this process and with no window, each frame's time and
+/// counters printed: what a profiler (perf record) should watch, without VTK's start-up or the
+/// child processes. False when a frame failed.
+bool PrintEngineFrames(const Settings& set, const Subject& s)
 {
   const Job job = ViewOf(s, set.RoundsSize);
   std::vector<uint8_t> bytes;
   gatun::readFile(s.Gtn, bytes);
-  gatun::StreamOptions so;
-  so.pointArrays = { s.Array };
-  gatun::RenderOptions options;
-  options.threads = set.EngineThreads;
   // The sequential floor of a frame: decoding the stream alone, reading what the casters
   // copy of every tetrahedron (its positions and scalars), on one thread; best of 3.
+  gatun::StreamOptions so;
+  so.pointArrays = { s.Array };
   double decodeSeconds = 1e300, sum = 0;
   for (int k = 0; k < 3; ++k)
   {
@@ -1357,27 +1367,24 @@ void PrintEngineFrames(const Settings& set, const Subject& s)
             << (std::isfinite(sum) ? "" : ", non-finite") << ")\n";
   std::cout << s.Name << ", " << set.RoundsSize << "^2, engine frames (" << set.EngineThreads
             << " threads):\n";
+  gatun::RenderOptions options;
+  options.threads = set.EngineThreads;
   for (int f = 0; f < set.EngineFrames; ++f)
   {
-    gatun::TetStream stream;
     gatun::Image image;
     gatun::RenderCounters c;
     const auto t0 = Clock::now();
     const double cpu0 = ProcessCpuSeconds();
-    gatun::Status st = stream.open(bytes.data(), bytes.size(), so);
-    if (st)
-      st = gatun::renderStream(stream, gatun::ScalarSelection{}, EngineCamera(job),
-        EngineTransferFunction(job), options, image, &c);
-    if (!st)
+    if (!EngineRender(s, job, options, bytes, image, &c))
     {
-      std::cout << "  engine: " << st.message() << "\n";
-      return;
+      return false;
     }
     const double wall = Since(t0), cpu = ProcessCpuSeconds() - cpu0;
     std::cout << "  frame " << f + 1 << ": " << Fmt(wall, 3) << " s, CPU " << Fmt(cpu, 3)
               << " s (" << Fmt(cpu / wall, 2) << " cores busy), " << c.pieces
               << " pieces, " << c.tetsTouched << " tetrahedra touched\n";
   }
+  return true;
 }
 
 bool ParseArgs(int argc, char* argv[], Settings& set, bool& quick)
@@ -1525,7 +1532,7 @@ int main(int argc, char* argv[])
     }
     if (set.EngineFrames > 0)
     {
-      PrintEngineFrames(set, *s);
+      problems += PrintEngineFrames(set, *s) ? 0 : 1;
       std::remove(s->Gtn.c_str());
       continue;
     }
@@ -1533,6 +1540,10 @@ int main(int argc, char* argv[])
     for (const Row& r : rows)
       problems += !r.Skipped && !r.R.Ok ? 1 : 0;
     results.emplace_back(std::move(s), std::move(rows));
+  }
+  if (set.EngineFrames > 0)
+  {
+    return problems ? 1 : 0; // only the engine frames: no table
   }
   std::cout << "\nRendering benchmark (one child process per cell; wall-clock times: frame 1 "
                "once, steady the best of "
