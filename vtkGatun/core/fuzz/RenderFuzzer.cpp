@@ -174,10 +174,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // The reference, with the silhouette envelope (1e-4 of a pixel either way), as the tests do.
   const ReferenceScene scene(mesh, values, cells ? ScalarLocation::Cells : ScalarLocation::Points);
   ReferenceOptions opt;
-  double f2 = 0;
-  for (int k = 0; k < 3; ++k) f2 += (cam.focalPoint[k] - cam.position[k]) * (cam.focalPoint[k] - cam.position[k]);
-  opt.envelopeShift = cam.parallel ? 1e-4 * 2 * cam.parallelScale / cam.height
-                                   : 1e-4 * 2 * std::tan(0.5 * cam.viewAngle * M_PI / 180) * std::sqrt(f2) / cam.height;
+  opt.envelopeShift = envelopeShiftOf(cam);
   opt.threads = 1;
   const ReferenceImage ref = renderReferenceFull(scene, cam, tf, opt);
   const ImageErrors e = compareToRange(image, ref.lo, ref.hi);

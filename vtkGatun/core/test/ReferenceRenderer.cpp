@@ -540,5 +540,12 @@ Image renderReferenceCells(const Mesh& mesh, const std::vector<double>& cellScal
   return renderReferenceFull(scene, camera, tf).toImage();
 }
 
+double envelopeShiftOf(const Camera& c) {
+  if (c.parallel) return 1e-4 * 2 * c.parallelScale / c.height;
+  double d = 0;
+  for (int k = 0; k < 3; ++k) d += (c.focalPoint[k] - c.position[k]) * (c.focalPoint[k] - c.position[k]);
+  return 1e-4 * 2 * std::tan(0.5 * c.viewAngle * M_PI / 180) * std::sqrt(d) / c.height;
+}
+
 } // namespace testing
 } // namespace gatun

@@ -120,6 +120,10 @@ struct ReferenceOptions {
   double envelopeShift = 0;
 };
 
+/// The envelopeShift the tests and the render fuzzer use: 1e-4 of a pixel at the focal point
+/// (world units).
+double envelopeShiftOf(const Camera& c);
+
 struct ReferencePixelStats {
   double length = 0;     // total length of the pieces (inside the mesh, in [0, tMax])
   uint32_t pieces = 0;   // pieces of non-zero length

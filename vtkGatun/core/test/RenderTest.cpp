@@ -109,14 +109,6 @@ Mesh singleTetMesh(const double p[4][3], const std::vector<uint32_t>& tets = {0,
   return m;
 }
 
-// Camera-relative shift for the silhouette envelope: 1e-4 of a pixel.
-double envelopeShift(const Camera& c) {
-  if (c.parallel) return 1e-4 * 2 * c.parallelScale / c.height;
-  double d = 0;
-  for (int k = 0; k < 3; ++k) d += (c.focalPoint[k] - c.position[k]) * (c.focalPoint[k] - c.position[k]);
-  return 1e-4 * 2 * std::tan(0.5 * c.viewAngle * M_PI / 180) * std::sqrt(d) / c.height;
-}
-
 [[maybe_unused]] double elapsed(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -587,7 +579,7 @@ TEST(ReferenceRenderer, BinningMatchesBruteForceAndEnvelopeBracketsSilhouettes) 
   // and both sides are in it; elsewhere it is tight.
   const Camera cam = makeCamera({0.45, 0.45, 3}, {0.45, 0.45, 0}, {0, 1, 0}, true, 0.5, 10, 10);
   ReferenceOptions env;
-  env.envelopeShift = envelopeShift(cam);
+  env.envelopeShift = envelopeShiftOf(cam);
   const ReferenceImage im = renderReferenceFull(scene, cam, tf, env);
   int wide = 0;
   for (size_t q = 0; q < im.rgba.size(); ++q) {
@@ -754,7 +746,7 @@ void checkView(const Case& c, const std::string& view, const Camera& cam, const 
   const std::string tag = c.name + (c.cell ? " [cell]" : "") + " / " + view;
   SCOPED_TRACE(tag);
   ReferenceOptions ro;
-  if (opt.envelope) ro.envelopeShift = envelopeShift(cam);
+  if (opt.envelope) ro.envelopeShift = envelopeShiftOf(cam);
   const auto t0 = std::chrono::steady_clock::now();
   const ReferenceImage ref = renderReferenceFull(*c.scene, cam, tf, ro);
   const double refSeconds = elapsed(t0);
