@@ -146,16 +146,9 @@ void makeAttributes(FuzzedDataProvider& in, gatun::AttributeSet& set, uint64_t t
 /// (TestMeshes canonical()), which is only a fair test where no two points and no two cells are
 /// alike (otherwise equal meshes can sort differently).
 bool canonicalIsUnique(const Mesh& c) {
-  const size_t pb = 3 * scalarSize(c.points.type);
   std::map<std::vector<uint8_t>, int> keys;
-  for (size_t p = 0; p < c.pointCount(); ++p) {
-    std::vector<uint8_t> k(c.points.bytes.begin() + long(p * pb), c.points.bytes.begin() + long((p + 1) * pb));
-    for (const auto& a : c.pointData.arrays) {
-      const size_t tb = a.components * scalarSize(a.type);
-      k.insert(k.end(), a.bytes.begin() + long(p * tb), a.bytes.begin() + long((p + 1) * tb));
-    }
-    if (++keys[k] > 1) return false;
-  }
+  for (size_t p = 0; p < c.pointCount(); ++p)
+    if (++keys[gatun::testing::pointKey(c, p)] > 1) return false;
   for (size_t t = 1; t < c.tetCount(); ++t)
     if (std::equal(&c.tets[4 * t - 4], &c.tets[4 * t], &c.tets[4 * t])) return false;
   return true;

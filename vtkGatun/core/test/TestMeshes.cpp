@@ -182,23 +182,24 @@ Mesh emptyMesh() {
   return m;
 }
 
+std::vector<uint8_t> pointKey(const Mesh& m, size_t p) {
+  std::vector<uint8_t> k;
+  const size_t pb = 3 * scalarSize(m.points.type);
+  k.insert(k.end(), m.points.bytes.begin() + long(p * pb), m.points.bytes.begin() + long((p + 1) * pb));
+  for (const auto& a : m.pointData.arrays) {
+    const size_t tb = a.components * scalarSize(a.type);
+    k.insert(k.end(), a.bytes.begin() + long(p * tb), a.bytes.begin() + long((p + 1) * tb));
+  }
+  return k;
+}
+
 Mesh canonical(const Mesh& m) {
   // Points sorted by (coordinates, every point value); cells by their points' ranks.
   const size_t np = m.pointCount(), nc = m.tetCount();
-  auto pointKey = [&](size_t p) {
-    std::vector<uint8_t> k;
-    size_t pb = 3 * scalarSize(m.points.type);
-    k.insert(k.end(), m.points.bytes.begin() + p * pb, m.points.bytes.begin() + (p + 1) * pb);
-    for (const auto& a : m.pointData.arrays) {
-      size_t tb = a.components * scalarSize(a.type);
-      k.insert(k.end(), a.bytes.begin() + p * tb, a.bytes.begin() + (p + 1) * tb);
-    }
-    return k;
-  };
   std::vector<uint32_t> order(np);
   std::iota(order.begin(), order.end(), 0);
   std::vector<std::vector<uint8_t>> keys(np);
-  for (size_t p = 0; p < np; ++p) keys[p] = pointKey(p);
+  for (size_t p = 0; p < np; ++p) keys[p] = pointKey(m, p);
   std::stable_sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return keys[x] < keys[y]; });
   std::vector<uint32_t> rank(np);
   for (size_t i = 0; i < np; ++i) rank[order[i]] = uint32_t(i);

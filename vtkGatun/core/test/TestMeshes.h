@@ -25,6 +25,8 @@ Mesh emptyMesh();
 /// Canonical form for comparing meshes decoded without the original order: points and cells
 /// sorted by their bytes, each cell's vertices rotated to a fixed representative of its orientation.
 Mesh canonical(const Mesh& m);
+/// Point p's coordinates and every point value, bytes in order: what canonical() sorts by.
+std::vector<uint8_t> pointKey(const Mesh& m, size_t p);
 
 } // namespace testing
 } // namespace gatun
