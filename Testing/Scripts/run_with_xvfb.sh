@@ -8,8 +8,9 @@
 # without a lock file and then starts the server: two runs at once can pick the same number,
 # and the loser's clients abort with "bad X server connection".) -noreset: by default Xvfb
 # resets when its last client leaves and refuses clients that connect meanwhile, which a test
-# starting one process after another meets. A 24-bit screen: Xvfb's default is 8 bits. The command's exit status is this script's; the server is stopped on exit,
-# also when a timeout or ^C ends the command.
+# starting one process after another meets. A 24-bit screen: Xvfb's default is 8 bits. The
+# command's exit status is this script's; the server is stopped on exit, also when a timeout
+# or ^C ends the command.
 # Without Xvfb: a message and exit status 77, which ctest counts as skipped (SKIP_RETURN_CODE).
 set -euo pipefail
 if [ $# -lt 1 ]; then
