@@ -360,6 +360,26 @@ RefRgba integratePieces(const TransferFunction& tf, const std::vector<RefPiece>&
   return acc.result();
 }
 
+RefRgba samplePieces(const TransferFunction& tf, const std::vector<RefPiece>& pieces, double step) {
+  long double r = 0, g = 0, b = 0, transmit = 1;
+  for (const RefPiece& p : pieces) {
+    if (!(p.t1 > p.t0)) continue;
+    for (double k = std::ceil(p.t0 / step), t = k * step; t < p.t1; t = (++k) * step) {
+      const long double s = p.s0 + ((long double)p.s1 - p.s0) * ((long double)t - p.t0) / ((long double)p.t1 - p.t0);
+      const long double alpha = -std::expm1(-(long double)tf.opacityAt(double(s)) / tf.unitDistance * step);
+      const std::array<double, 3> c = tf.color(double(s));
+      r += transmit * alpha * c[0];
+      g += transmit * alpha * c[1];
+      b += transmit * alpha * c[2];
+      transmit *= 1 - alpha;
+    }
+  }
+  RefRgba o;
+  o.r = r; o.g = g; o.b = b;
+  o.a = 1 - transmit;
+  return o;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Images
 
@@ -494,7 +514,7 @@ ReferenceImage renderReferenceFull(const ReferenceScene& scene, const Camera& ca
         end = st->pieces == 1 ? p.t1 : std::max(end, p.t1);
       }
     }
-    const RefRgba c = integratePieces(tf, ps);
+    const RefRgba c = options.sampleStep > 0 ? samplePieces(tf, ps, options.sampleStep) : integratePieces(tf, ps);
     return std::array<double, 4>{double(c.r), double(c.g), double(c.b), double(c.a)};
   };
 
@@ -503,7 +523,8 @@ ReferenceImage renderReferenceFull(const ReferenceScene& scene, const Camera& ca
     for (int j = nextRow++; j < H; j = nextRow++)
       for (int i = 0; i < W; ++i) {
         const size_t pix = size_t(j) * W + i;
-        const Ray ray = rayForPixel(cam, i, j);
+        Ray ray = rayForPixel(cam, i, j);
+        if (!options.depthLimit.empty()) ray.tMax = std::min(ray.tMax, double(options.depthLimit[pix]));
         const std::array<double, 4> c = renderRay(ray, pix, &out.stats[pix]);
         for (int k = 0; k < 4; ++k) out.rgba[4 * pix + k] = c[k];
         if (envelope) {

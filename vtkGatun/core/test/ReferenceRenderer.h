@@ -101,6 +101,11 @@ private:
 
 /// Integrates pieces sorted front to back (as ReferenceScene::pieces returns them).
 RefRgba integratePieces(const TransferFunction& tf, const std::vector<RefPiece>& pieces);
+/// The sampled model (Integrator::Sampled, the paper's) over the same pieces: a sample at every
+/// multiple k * step of the ray parameter in some piece [t0, t1), alpha 1 - exp(-tau(s) step),
+/// composited front to back in long double. Its own oracle, not an approximation of the exact
+/// one: it checks that every sample is taken once, from the right tetrahedron.
+RefRgba samplePieces(const TransferFunction& tf, const std::vector<RefPiece>& pieces, double step);
 /// One piece of length L, scalar linear from s0 (front) to s1 (back).
 RefRgba integratePiece(const TransferFunction& tf, double s0, double s1, double L);
 
@@ -118,6 +123,11 @@ struct ReferenceOptions {
   /// (lo / hi). Where the image is continuous the spread is tiny; where a pixel centre lies on a
   /// silhouette the envelope holds both admissible answers.
   double envelopeShift = 0;
+  /// Per pixel, row-major from the bottom row: the ray ends there (t along it), before the far
+  /// plane, as RenderOptions::depthLimit ends it at opaque geometry. Empty: the far plane only.
+  std::vector<float> depthLimit;
+  /// > 0: the sampled model at this step (samplePieces) instead of exact integration.
+  double sampleStep = 0;
 };
 
 /// The envelopeShift the tests and the render fuzzer use: 1e-4 of a pixel at the focal point

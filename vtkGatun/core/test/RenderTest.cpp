@@ -194,6 +194,29 @@ TEST(ReferenceRenderer, PieceSplitAndNodesComposeExactly) {
   EXPECT_NEAR(double(got.a), double(1 - T), 1e-6);
 }
 
+TEST(ReferenceRenderer, SampledModelByHand) {
+  // Samples at the multiples of the step, each in the piece that holds it ([t0, t1)): pieces of
+  // constant colour [0.1h, 2.5h) and [2.5h, 4h) hold the samples at h, 2h and at 3h; one at 0
+  // would be outside both.
+  const double h = 0.1, tau = 0.8, alpha = -std::expm1(-tau * h);
+  TransferFunction tf = linearTf(0.4, 0.5); // opacity 0.4 s per 0.5: tau = 0.8 at s = 1
+  std::vector<RefPiece> pieces(2);
+  pieces[0] = {0.1 * h, 2.5 * h, 1, 1, 0};
+  pieces[1] = {2.5 * h, 4 * h, 1, 1, 1};
+  const RefRgba c = samplePieces(tf, pieces, h);
+  const double a = 1 - std::pow(1 - alpha, 3);
+  EXPECT_NEAR(double(c.a), a, 1e-15);
+  EXPECT_NEAR(double(c.r), a, 1e-15); // red = s = 1
+  EXPECT_NEAR(double(c.g), 0.5 * a, 1e-15);
+  EXPECT_NEAR(double(c.b), 0, 1e-15);
+  // Two colours, front one first: s = 0.5 then s = 1, two samples then one.
+  pieces[0].s0 = pieces[0].s1 = 0.5;
+  const double a0 = -std::expm1(-0.5 * tau * h), front = 1 - std::pow(1 - a0, 2);
+  const RefRgba two = samplePieces(tf, pieces, h);
+  EXPECT_NEAR(double(two.r), 0.5 * front + (1 - front) * alpha, 1e-15);
+  EXPECT_NEAR(double(two.a), 1 - (1 - front) * (1 - alpha), 1e-15);
+}
+
 TEST(ReferenceRenderer, SingleTetrahedronByHand) {
   const double p[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   const std::array<double, 3> rgb{0.3, 0.6, 0.9};
@@ -1324,6 +1347,54 @@ TEST(RenderStream, BandsOfRowsGiveTheImageOfOneThread) {
   EXPECT_LE(compareImages(eight10, one10).maxAbsAll, 1e-5);
   EXPECT_EQ(small8.raysDropped, 0u);
   EXPECT_EQ(small8.pieces, small1.pieces);
+}
+
+TEST(RenderStream, OpaqueDepthAgainstTheReference) {
+  // Opaque geometry already drawn ends each pixel's ray at its own depth (the mapper reads it
+  // from the depth buffer): segments beyond it are left out, the one it falls in is clipped
+  // there. The depth here ramps across the image from in front of the mesh to behind it, so
+  // every case occurs, through the nested shells (several segments per ray); the reference ends
+  // its rays at the same depths. On one thread, on two, and in slabs of rows.
+  for (const bool cell : {false, true}) {
+    const Case c = prepare("nested shells", nestedShells(10), cell);
+    const Camera cam = makeCamera({2.4, 1.1, -1.3}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 50, 48, 40);
+    std::vector<float> depth(size_t(cam.width) * cam.height);
+    for (int j = 0; j < cam.height; ++j)
+      for (int i = 0; i < cam.width; ++i)
+        depth[size_t(j) * cam.width + i] = float(1.6 + 2.2 * (i + 0.37 * j) / (cam.width + 0.37 * cam.height));
+    ReferenceOptions ro;
+    ro.envelopeShift = envelopeShiftOf(cam);
+    ro.depthLimit = depth;
+    const ReferenceImage ref = renderReferenceFull(*c.scene, cam, kTf, ro);
+    // The depth must matter: without it the image is far off.
+    const ImageErrors unclipped = compareToRange(renderReferenceFull(*c.scene, cam, kTf).toImage(), ref.lo, ref.hi);
+    EXPECT_GT(unclipped.maxAbsAll, 20 * kLevel) << unclipped.levels();
+    StreamOptions so;
+    (cell ? so.cellArrays : so.pointArrays) = {cell ? "c" : "s"};
+    ScalarSelection sel;
+    sel.cellData = cell;
+    for (const int threads : {1, 2}) {
+      uint64_t onePass = 0; // walkers in flight at once, in one pass
+      for (const bool slabs : {false, true}) {
+        SCOPED_TRACE(std::string(cell ? "cell" : "point") + " scalars, " + std::to_string(threads) + " thread(s)" +
+                     (slabs ? ", in slabs" : ""));
+        FileRenderOptions fo;
+        fo.render.threads = threads;
+        fo.render.depthLimit = depth;
+        fo.render.maxWalkerBytes = slabs ? 300 * 48 : 0; // about 300 walkers (48 bytes each)
+        Image image;
+        FileRenderCounters k;
+        ASSERT_TRUE(renderFile(c.bytes.data(), c.bytes.size(), so, sel, cam, kTf, fo, image, &k).isOk());
+        EXPECT_EQ(k.total.raysDropped, 0u);
+        EXPECT_EQ(countNonFinite(image), 0u);
+        const ImageErrors e = compareToRange(image, ref.lo, ref.hi);
+        EXPECT_LE(e.maxAbsAll, kLevel) << e.levels();
+        EXPECT_LE(e.rms, 0.25 * kLevel) << e.levels();
+        if (!slabs) onePass = k.total.peakRaysInFlight;
+        else EXPECT_LT(k.total.peakRaysInFlight, onePass / 2) << "not rendered in slabs";
+      }
+    }
+  }
 }
 
 TEST(RenderStream, CellScalars) {
