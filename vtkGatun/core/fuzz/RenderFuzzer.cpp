@@ -4,9 +4,10 @@
 // meshes, several segments per ray; points jittered; offsets of 1e6 and 1e9), the point or
 // cell scalar, transfer functions whose opacity nodes are not colour nodes, the camera
 // (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh), maybe an
-// opaque depth per pixel, and maybe a walker budget that renders the image in slabs of rows.
-// The engine must stream the file to an image within 1/255 of the reference's envelope (which
-// holds both answers at a silhouette), finite, with no ray dropped.
+// opaque depth per pixel, maybe the sampled integrator, maybe a file of several pieces, and
+// maybe a walker budget that renders the image in slabs of rows. The engine must stream the
+// file to an image within 1/255 of the reference's envelope (which holds both answers at a
+// silhouette), finite, with no ray dropped.
 // In its first hours it found two ways walkers were dropped (RenderTest TransparentRegions*),
 // a scalar an ulp off on a colour step (ConstantFieldOnAColourStep) and an eye moved too far
 // at an offset of 1e9 (LargeOffsetGrazingPixel).
@@ -132,23 +133,27 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     translateMesh(mesh, d);
     cam = translateCamera(cam, d);
   }
-  // The engine, streaming the file.
+  // The file: maybe in several pieces, each rendered on its own and merged by depth per pixel
+  // (renderFile), so rays cross the cuts between pieces as boundaries of both.
   std::vector<uint8_t> bytes;
   EncoderOptions eo;
   eo.tryGenericCompressors = false;
   eo.threads = 1;
+  eo.pieces = in.ConsumeIntegralInRange<int>(0, 3) == 0 ? in.ConsumeIntegralInRange<uint32_t>(2, 4) : 1;
   if (!encode(mesh, eo, bytes).isOk()) fail("the mesh does not encode", cam);
-  TetStream stream;
   StreamOptions so;
   (cells ? so.cellArrays : so.pointArrays) = {"s"};
-  if (!stream.open(bytes.data(), bytes.size(), so).isOk()) fail("the file does not stream", cam);
   RenderOptions ro;
   ro.threads = in.ConsumeBool() ? 2 : 1;
+  // Sometimes the sampled integrator, at a step from a hundredth of the mesh's radius to a
+  // third of it (against the reference's own sampled model: every sample taken once).
+  if (in.ConsumeIntegralInRange<int>(0, 3) == 0) {
+    ro.integrator = Integrator::Sampled;
+    ro.sampleDistance = radius * (0.01 + 0.3 * in.ConsumeProbability<double>());
+  }
   // Sometimes opaque geometry in front of parts of the mesh (a depth per pixel, as the mapper
-  // reads it from the depth buffer): segments beyond it are left out. The reference has no
-  // such depth, so then only the image's finiteness and the walkers are checked.
-  const bool opaque = in.ConsumeIntegralInRange<int>(0, 3) == 0;
-  if (opaque)
+  // reads it from the depth buffer): segments beyond it are left out, or clipped.
+  if (in.ConsumeIntegralInRange<int>(0, 3) == 0)
     for (int p = 0; p < cam.width * cam.height; ++p)
       ro.depthLimit.push_back(float(in.ConsumeProbability<double>() * (dist + 2 * radius)));
   Image image;
@@ -156,26 +161,30 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   ScalarSelection scalar;
   scalar.cellData = cells;
   // Sometimes in slabs of rows, one pass over the file each (a walker budget of a few rows'
-  // worth, as for an image too large for RenderOptions::maxWalkerBytes).
+  // worth, as for an image too large for RenderOptions::maxWalkerBytes). A file of several
+  // pieces always goes through renderFile.
   const bool slabs = in.ConsumeIntegralInRange<int>(0, 3) == 0;
-  if (slabs) {
+  if (slabs || eo.pieces > 1) {
     FileRenderOptions fo;
     fo.render = ro;
-    fo.render.maxWalkerBytes = uint64_t(in.ConsumeIntegralInRange<int>(1, 40)) * 48;
+    if (slabs) fo.render.maxWalkerBytes = uint64_t(in.ConsumeIntegralInRange<int>(1, 40)) * 48;
     FileRenderCounters fc;
     if (!renderFile(bytes.data(), bytes.size(), so, scalar, cam, tf, fo, image, &fc).isOk()) fail("the engine failed", cam);
     counters = fc.total;
-  } else if (!renderStream(stream, scalar, cam, tf, ro, image, &counters).isOk()) {
-    fail("the engine failed", cam);
+  } else {
+    TetStream stream;
+    if (!stream.open(bytes.data(), bytes.size(), so).isOk()) fail("the file does not stream", cam);
+    if (!renderStream(stream, scalar, cam, tf, ro, image, &counters).isOk()) fail("the engine failed", cam);
   }
   if (countNonFinite(image) != 0) fail("NaN or Inf in the image", cam);
   if (counters.raysDropped != 0) fail("a ray was dropped", cam);
-  if (opaque) return 0;
   // The reference, with the silhouette envelope (1e-4 of a pixel either way), as the tests do.
   const ReferenceScene scene(mesh, values, cells ? ScalarLocation::Cells : ScalarLocation::Points);
   ReferenceOptions opt;
   opt.envelopeShift = envelopeShiftOf(cam);
   opt.threads = 1;
+  opt.depthLimit = ro.depthLimit;
+  if (ro.integrator == Integrator::Sampled) opt.sampleStep = ro.sampleDistance;
   const ReferenceImage ref = renderReferenceFull(scene, cam, tf, opt);
   const ImageErrors e = compareToRange(image, ref.lo, ref.hi);
   if (e.maxAbsAll > 1.0 / 255) {
