@@ -35,6 +35,11 @@ struct Ray {
   double tMax;         // distance from origin to the far plane along the ray
 };
 Ray rayForPixel(const Camera& c, int i, int j);
+/// InvalidArgument, saying why, for a camera no image can be made with: a value not finite,
+/// the position on the focal point, a view-up along the view direction, a view angle outside
+/// (0, 180) degrees, a parallel scale not positive, or clipping planes not 0 <= near < far
+/// (near > 0 in perspective). The engine refuses such cameras (renderStream, renderFile).
+Status checkCamera(const Camera& c);
 
 /// Piecewise-linear transfer functions of the scalar, clamped to the end values outside their
 /// nodes (vtkColorTransferFunction in RGB space, vtkPiecewiseFunction), and VTK's unstructured

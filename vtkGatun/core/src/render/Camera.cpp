@@ -40,6 +40,28 @@ Ray rayForPixel(const Camera& c, int i, int j) {
   return ray;
 }
 
+Status checkCamera(const Camera& c) {
+  auto bad = [](const std::string& why) { return Status(StatusCode::InvalidArgument, "invalid camera: " + why); };
+  const double values[] = {c.position[0],   c.position[1],   c.position[2],  c.focalPoint[0], c.focalPoint[1],
+                           c.focalPoint[2], c.viewUp[0],     c.viewUp[1],    c.viewUp[2],     c.viewAngle,
+                           c.parallelScale, c.nearClip,      c.farClip};
+  for (double v : values)
+    if (!std::isfinite(v)) return bad("a value is not finite");
+  double f[3] = {c.focalPoint[0] - c.position[0], c.focalPoint[1] - c.position[1], c.focalPoint[2] - c.position[2]};
+  if (f[0] == 0 && f[1] == 0 && f[2] == 0) return bad("the position is the focal point (no view direction)");
+  normalize(f);
+  double up[3] = {c.viewUp[0], c.viewUp[1], c.viewUp[2]}, r[3];
+  if (up[0] == 0 && up[1] == 0 && up[2] == 0) return bad("the view-up vector is zero");
+  normalize(up);
+  cross(f, up, r);
+  if (std::sqrt(dot(r, r)) < 1e-9) return bad("the view-up vector is along the view direction");
+  if (c.parallel ? !(c.parallelScale > 0) : !(c.viewAngle > 0 && c.viewAngle < 180))
+    return bad(c.parallel ? "the parallel scale is not positive" : "the view angle is not between 0 and 180 degrees");
+  if (!(c.nearClip >= 0 && c.nearClip < c.farClip) || (!c.parallel && !(c.nearClip > 0)))
+    return bad("the clipping range is not near < far with near > 0 (or >= 0 in parallel projection)");
+  return Status::ok();
+}
+
 namespace {
 // The caster's pixel centres are displaced by this fraction of a pixel so that rays of
 // axis-aligned views do not run exactly through vertices and along edges (sideAt() resolves

@@ -118,9 +118,11 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
                   const Camera& camera, const TransferFunction& tf, const FileRenderOptions& options, Image& image,
                   FileRenderCounters* counters) {
   const auto t0 = std::chrono::steady_clock::now();
+  Status st = checkCamera(camera); // (before culling, which might leave no piece to refuse it)
+  if (!st) return st;
   FileInfo info; // the piece table only
   std::vector<PieceStreamView> streams;
-  Status st = openPieceStreams(data, size, info, streams);
+  st = openPieceStreams(data, size, info, streams);
   if (!st) return st;
   double f[3], r[3], u[3];
   cameraFrame(camera, f, r, u);

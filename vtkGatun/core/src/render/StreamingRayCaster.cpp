@@ -429,6 +429,7 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
   if (Cam.width <= 0 || Cam.height <= 0 || Cam.width > kMaxImageSide || Cam.height > kMaxImageSide)
     return {StatusCode::InvalidArgument,
             "image size must be between 1 and " + std::to_string(kMaxImageSide) + " pixels per side"};
+  if (const Status camera = checkCamera(Cam); !camera) return camera;
   if (Tf.colorX.size() != Tf.colorRGB.size() || Tf.opacityX.size() != Tf.opacity.size() || !(Tf.unitDistance > 0))
     return {StatusCode::InvalidArgument, "invalid transfer function"};
   const size_t npix = size_t(Cam.width) * Cam.height;
