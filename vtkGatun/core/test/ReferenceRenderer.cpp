@@ -171,8 +171,20 @@ bool ReferenceScene::clip(const Tet& T, const double o[3], const double d[3], do
 }
 
 std::vector<RefPiece> ReferenceScene::pieces(const Ray& ray, const uint32_t* candidates, size_t count) const {
-  double o[3];
-  sub(ray.origin, Origin, o);
+  Ray local = ray;
+  sub(ray.origin, Origin, local.origin);
+  return localPieces(local, candidates, count);
+}
+
+Camera ReferenceScene::localCamera(const Camera& c) const {
+  Camera l = c;
+  sub(c.position, Origin, l.position);
+  sub(c.focalPoint, Origin, l.focalPoint);
+  return l;
+}
+
+std::vector<RefPiece> ReferenceScene::localPieces(const Ray& ray, const uint32_t* candidates, size_t count) const {
+  const double* o = ray.origin;
   std::vector<RefPiece> out;
   for (size_t c = 0; c < count; ++c) {
     const uint32_t t = candidates ? candidates[c] : uint32_t(c);
@@ -498,11 +510,13 @@ ReferenceImage renderReferenceFull(const ReferenceScene& scene, const Camera& ca
   if (options.binning) bins = binTets(scene, cam);
   double f[3], r[3], u[3];
   cameraFrame(cam, f, r, u);
+  const Camera local = scene.localCamera(cam); // its rays in the scene's local coordinates
 
   auto renderRay = [&](const Ray& ray, size_t pix, ReferencePixelStats* st) {
     const std::vector<RefPiece> ps =
-        options.binning ? scene.pieces(ray, bins.items.data() + bins.start[pix], bins.start[pix + 1] - bins.start[pix])
-                        : scene.pieces(ray);
+        options.binning
+            ? scene.localPieces(ray, bins.items.data() + bins.start[pix], bins.start[pix + 1] - bins.start[pix])
+            : scene.localPieces(ray, nullptr, scene.tetCount());
     if (st) {
       double end = 0;
       for (const RefPiece& p : ps) {
@@ -523,7 +537,7 @@ ReferenceImage renderReferenceFull(const ReferenceScene& scene, const Camera& ca
     for (int j = nextRow++; j < H; j = nextRow++)
       for (int i = 0; i < W; ++i) {
         const size_t pix = size_t(j) * W + i;
-        Ray ray = rayForPixel(cam, i, j);
+        Ray ray = rayForPixel(local, i, j);
         if (!options.depthLimit.empty()) ray.tMax = std::min(ray.tMax, double(options.depthLimit[pix]));
         const std::array<double, 4> c = renderRay(ray, pix, &out.stats[pix]);
         for (int k = 0; k < 4; ++k) out.rgba[4 * pix + k] = c[k];

@@ -5,7 +5,9 @@
 // Conventions (the same as gatun/Render.h, written out here because the tests depend on them):
 //  * Pixel (i, j), j = 0 the bottom row, is rendered along gatun::rayForPixel(camera, i, j): the
 //    ray starts on the near plane, has a unit direction, and is followed for t in [0, ray.tMax]
-//    (world distance along the ray; tMax reaches the far plane).
+//    (world distance along the ray; tMax reaches the far plane). The reference takes that ray
+//    from the camera moved to its local coordinates (ReferenceScene::localCamera), so that its
+//    origin is not rounded at a large offset.
 //  * Every tetrahedron is clipped against the ray exactly (parametric clipping against its four
 //    face planes, in double, coordinates taken relative to a local origin near the mesh so that
 //    large offsets cost no precision). A tetrahedron is the set of its points whatever the sign of
@@ -69,6 +71,14 @@ public:
   /// Pieces of the ray in every tetrahedron (or only in `candidates`), sorted by (t0, t1).
   std::vector<RefPiece> pieces(const Ray& ray) const;
   std::vector<RefPiece> pieces(const Ray& ray, const uint32_t* candidates, size_t count) const;
+  /// The same for a ray in local coordinates (origin relative to localOrigin()), as rays of
+  /// localCamera() are. Far from the world's origin those keep the precision of the ray's
+  /// start: a world ray starts on the near plane in world coordinates, rounded there (at 1e9 to
+  /// 1.2e-7, which a near plane closer than that is lost in), while the engine starts its rays
+  /// on the exact near plane (camera space, relative to the eye).
+  std::vector<RefPiece> localPieces(const Ray& local, const uint32_t* candidates, size_t count) const;
+  /// The camera moved by -localOrigin() (its view direction the same: both points move alike).
+  Camera localCamera(const Camera& c) const;
 
   size_t tetCount() const { return Tets.size(); }
   size_t zeroVolumeTets() const { return ZeroVolume; }
