@@ -1397,6 +1397,59 @@ TEST(RenderStream, OpaqueDepthAgainstTheReference) {
   }
 }
 
+TEST(RenderStream, DegenerateCamerasAreRefused) {
+  // No view direction or no frame around it: refused with a reason, by renderStream and by
+  // renderFile (which could otherwise cull every piece with it and return a blank image). The
+  // render fuzzer made the first one: an eye a few units in the last place from its focal
+  // point at 1e9, rounded onto it.
+  const Mesh m = boxSx(2);
+  const std::vector<uint8_t> bytes = encodeMesh(m);
+  const Camera good = makeCamera({2.2, 1.7, 1.9}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 60, 8, 8);
+  std::vector<std::pair<std::string, Camera>> bad;
+  auto add = [&](const std::string& why, const std::function<void(Camera&)>& change) {
+    Camera c = good;
+    change(c);
+    bad.emplace_back(why, c);
+  };
+  add("position on the focal point", [](Camera& c) { std::copy(c.focalPoint, c.focalPoint + 3, c.position); });
+  add("view-up along the view", [](Camera& c) { for (int k = 0; k < 3; ++k) c.viewUp[k] = c.focalPoint[k] - c.position[k]; });
+  add("view-up zero", [](Camera& c) { c.viewUp[0] = c.viewUp[1] = c.viewUp[2] = 0; });
+  add("NaN position", [](Camera& c) { c.position[1] = std::nan(""); });
+  add("infinite far plane", [](Camera& c) { c.farClip = HUGE_VAL; });
+  add("view angle 180", [](Camera& c) { c.viewAngle = 180; });
+  add("view angle 0", [](Camera& c) { c.viewAngle = 0; });
+  add("near plane at the eye", [](Camera& c) { c.nearClip = 0; });
+  add("near beyond far", [](Camera& c) { c.nearClip = 2 * c.farClip; });
+  add("parallel scale 0", [](Camera& c) { c.parallel = true; c.parallelScale = 0; });
+  StreamOptions so;
+  so.pointArrays = {"s"};
+  Image image;
+  for (const auto& [why, cam] : bad) {
+    SCOPED_TRACE(why);
+    EXPECT_FALSE(checkCamera(cam).isOk());
+    TetStream stream;
+    ASSERT_TRUE(stream.open(bytes.data(), bytes.size(), so).isOk());
+    const Status s = renderStream(stream, ScalarSelection{}, cam, kTf, RenderOptions{}, image);
+    EXPECT_EQ(s.code(), StatusCode::InvalidArgument);
+    EXPECT_EQ(s.message().rfind("invalid camera: ", 0), 0u) << s.message();
+    EXPECT_EQ(renderFile(bytes.data(), bytes.size(), so, ScalarSelection{}, cam, kTf, FileRenderOptions{}, image).code(),
+              StatusCode::InvalidArgument);
+  }
+  // What is allowed: a parallel projection from its near plane at 0, a view-up off the normal.
+  Camera parallel = makeCamera({0.5, 0.5, 3}, {0.5, 0.5, 0}, {0, 1, 0}, true, 0.6, 8, 8);
+  parallel.nearClip = 0;
+  Camera tilted = good;
+  tilted.viewUp[0] = good.focalPoint[0] - good.position[0] + 1e-3;
+  tilted.viewUp[1] = good.focalPoint[1] - good.position[1];
+  tilted.viewUp[2] = good.focalPoint[2] - good.position[2];
+  for (const Camera& cam : {good, parallel, tilted}) {
+    EXPECT_TRUE(checkCamera(cam).isOk()) << checkCamera(cam).message();
+    TetStream stream;
+    ASSERT_TRUE(stream.open(bytes.data(), bytes.size(), so).isOk());
+    EXPECT_TRUE(renderStream(stream, ScalarSelection{}, cam, kTf, RenderOptions{}, image).isOk());
+  }
+}
+
 TEST(RenderStream, CellScalars) {
   const Case cases[] = {prepare("box c=x n=8", boxSx(8), true), prepare("nested shells", nestedShells(10), true)};
   for (const Case& c : cases) {
