@@ -1,7 +1,8 @@
 // libFuzzer target: the streaming ray caster against the float64 reference renderer (the tests'
 // oracle, test/ReferenceRenderer.h) on scenes made from the input. The unit tests fix their
-// hard cases by hand; here the input chooses the lattice (uneven spacing, holes: non-convex
-// meshes, several segments per ray; points jittered; offsets of 1e6 and 1e9), the point or
+// hard cases by hand; here the input chooses the lattice (uneven spacing, thin slabs and
+// needles, holes: non-convex meshes, several segments per ray; points jittered; zero-volume and
+// inverted tetrahedra; offsets of 1e6 and 1e9), the point or
 // cell scalar, transfer functions whose opacity nodes are not colour nodes, the camera
 // (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh), maybe an
 // opaque depth per pixel, maybe the sampled integrator, maybe a file of several pieces, and
@@ -22,6 +23,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
@@ -30,11 +32,16 @@ namespace {
 using namespace gatun;
 using namespace gatun::testing;
 
-/// cells + 1 increasing coordinates from 0, each step in [0.25, 1].
+/// cells + 1 increasing coordinates from 0, each step in [0.25, 1], or maybe one of them from
+/// 1e-6 to 1e-3 (thin slabs, and needles where two axes have one; thinner ones could fall
+/// under the reference's zero-volume threshold, 1e-13 of the longest edge cubed).
 std::vector<double> axis(FuzzedDataProvider& in) {
   const int cells = in.ConsumeIntegralInRange<int>(1, 4);
+  const int thin = in.ConsumeIntegralInRange<int>(0, 3) == 0 ? in.ConsumeIntegralInRange<int>(0, cells - 1) : -1;
   std::vector<double> x{0.0};
-  for (int c = 0; c < cells; ++c) x.push_back(x.back() + 0.25 + 0.75 * in.ConsumeProbability<double>());
+  for (int c = 0; c < cells; ++c)
+    x.push_back(x.back() + (c == thin ? std::pow(10.0, -6 + 3 * in.ConsumeProbability<double>())
+                                      : 0.25 + 0.75 * in.ConsumeProbability<double>()));
   return x;
 }
 
@@ -75,11 +82,23 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   spec.zs = axis(in);
   const uint64_t holes = in.ConsumeBool() ? in.ConsumeIntegral<uint64_t>() : 0;
   spec.keepCell = [&](int i, int j, int k) { return ((holes >> ((i + 4 * j + 16 * k) % 64)) & 1) == 0; };
+  // Maybe points moved (below), else maybe cells split the other way round, each glued to its
+  // neighbours by zero-volume tetrahedra on the shared faces (flat only while the lattice is
+  // exact: moved, they could overlap their neighbours).
+  const bool jitter = in.ConsumeBool();
+  const uint64_t flips = !jitter && in.ConsumeBool() ? in.ConsumeIntegral<uint64_t>() : 0;
+  spec.flipSplit = [&](int i, int j, int k) { return ((flips >> ((i + 4 * j + 16 * k) % 64)) & 1) != 0; };
   Mesh mesh = axisLattice(spec);
   if (mesh.tetCount() == 0) return 0;
+  // Maybe some tetrahedra inverted (two vertices swapped: the same region, negative volume).
+  if (in.ConsumeIntegralInRange<int>(0, 3) == 0) {
+    const uint64_t inverted = in.ConsumeIntegral<uint64_t>();
+    for (size_t t = 0; t < mesh.tetCount(); ++t)
+      if ((inverted >> (t % 64)) & 1) std::swap(mesh.tets[4 * t], mesh.tets[4 * t + 1]);
+  }
   // Maybe every point moved by up to 8% of the smallest step (no longer axis aligned; small
   // enough that the tetrahedra still tile the lattice's domain, as the reference assumes).
-  if (in.ConsumeBool()) {
+  if (jitter) {
     double step = 1;
     for (const auto* a : {&spec.xs, &spec.ys, &spec.zs})
       for (size_t i = 1; i < a->size(); ++i) step = std::min(step, (*a)[i] - (*a)[i - 1]);
@@ -143,6 +162,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!encode(mesh, eo, bytes).isOk()) fail("the mesh does not encode", cam);
   StreamOptions so;
   (cells ? so.cellArrays : so.pointArrays) = {"s"};
+  Image image;
+  ScalarSelection scalar;
+  scalar.cellData = cells;
+  if (!checkCamera(cam).isOk()) { // e.g. an eye rounded onto its focal point at 1e9: refused
+    if (renderFile(bytes.data(), bytes.size(), so, scalar, cam, tf, FileRenderOptions{}, image).code() !=
+        StatusCode::InvalidArgument)
+      fail("a degenerate camera was not refused", cam);
+    return 0;
+  }
   RenderOptions ro;
   ro.threads = in.ConsumeBool() ? 2 : 1;
   // Sometimes the sampled integrator, at a step from a hundredth of the mesh's radius to a
@@ -156,10 +184,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (in.ConsumeIntegralInRange<int>(0, 3) == 0)
     for (int p = 0; p < cam.width * cam.height; ++p)
       ro.depthLimit.push_back(float(in.ConsumeProbability<double>() * (dist + 2 * radius)));
-  Image image;
   RenderCounters counters;
-  ScalarSelection scalar;
-  scalar.cellData = cells;
   // Sometimes in slabs of rows, one pass over the file each (a walker budget of a few rows'
   // worth, as for an image too large for RenderOptions::maxWalkerBytes). A file of several
   // pieces always goes through renderFile.
@@ -175,6 +200,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     TetStream stream;
     if (!stream.open(bytes.data(), bytes.size(), so).isOk()) fail("the file does not stream", cam);
     if (!renderStream(stream, scalar, cam, tf, ro, image, &counters).isOk()) fail("the engine failed", cam);
+  }
+  if (std::getenv("GATUN_FUZZ_VERBOSE")) { // what the input chose, to make a test of a finding
+    auto list = [](const char* name, const std::vector<double>& v) {
+      std::fprintf(stderr, "  %s {", name);
+      for (double x : v) std::fprintf(stderr, " %.17g", x);
+      std::fprintf(stderr, " }\n");
+    };
+    list("xs", spec.xs); list("ys", spec.ys); list("zs", spec.zs);
+    std::fprintf(stderr, "  %zu tets, holes %llx, flips %llx, jitter %d, %s scalars, far %d, pieces %u, threads %d, %s, "
+                 "depth %d, slabs %d\n", size_t(mesh.tetCount()), (unsigned long long)holes, (unsigned long long)flips,
+                 int(jitter), cells ? "cell" : "point", far, eo.pieces, ro.threads,
+                 ro.integrator == Integrator::Sampled ? "sampled" : "exact", int(!ro.depthLimit.empty()), int(slabs));
   }
   if (countNonFinite(image) != 0) fail("NaN or Inf in the image", cam);
   if (counters.raysDropped != 0) fail("a ray was dropped", cam);
