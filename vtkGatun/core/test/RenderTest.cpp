@@ -1397,6 +1397,46 @@ TEST(RenderStream, OpaqueDepthAgainstTheReference) {
   }
 }
 
+TEST(RenderStream, CracksInTheBoundary) {
+  // Two faces of the boundary in one place: a ray leaves by one and re-enters by the other at
+  // the same point, and which of the two crossings sorts first is rounding's. Cells split
+  // along the other diagonal, without the zero-volume tetrahedra that glue their faces to the
+  // neighbours' (a non-conforming mesh), have such cracks inside; so do the pieces of a file
+  // cut through those tetrahedra, which the render fuzzer found (17 walkers dropped).
+  LatticeSpec spec;
+  spec.xs = spec.ys = spec.zs = {0, 0.3, 0.55, 1};
+  spec.flipSplit = [](int i, int j, int k) { return (i + 2 * j + k) % 3 == 0; };
+  LatticeInfo li;
+  Mesh glued = axisLattice(spec, &li);
+  ASSERT_GT(li.flatFillers, 0u);
+  addPointScalar(glued, "s", smoothField);
+  Mesh cracked = glued;
+  cracked.tets.resize(cracked.tets.size() - 4 * li.flatFillers);
+  const Camera views[] = {makeCamera({2.4, 1.1, -1.3}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 50, 40, 32),
+                          makeCamera({0.47, 0.52, 3}, {0.47, 0.52, 0}, {0, 1, 0}, true, 0.6, 40, 32),
+                          makeCamera({0.61, 0.43, 0.52}, {0.5, 0.5, 0.5}, {0.3, 1, 0.2}, false, 70, 40, 32)};
+  const Case c = prepare("lattice with cracks", cracked);
+  for (const Camera& cam : views) checkView(c, "one piece", cam, kTf);
+  // The glued mesh in pieces: the cuts run through the zero-volume tetrahedra.
+  EncoderOptions eo;
+  eo.pieces = 4;
+  std::vector<uint8_t> bytes;
+  ASSERT_TRUE(encode(glued, eo, bytes).isOk());
+  const ReferenceScene scene(glued, pointValues(glued, "s"), ScalarLocation::Points);
+  StreamOptions so;
+  so.pointArrays = {"s"};
+  for (const Camera& cam : views) {
+    const ReferenceImage ref = renderReferenceFull(scene, cam, kTf);
+    Image image;
+    FileRenderCounters k;
+    ASSERT_TRUE(renderFile(bytes.data(), bytes.size(), so, ScalarSelection{}, cam, kTf, FileRenderOptions{}, image, &k).isOk());
+    EXPECT_EQ(k.total.raysDropped, 0u);
+    const ImageErrors e = compareImages(image, ref.rgba);
+    EXPECT_LE(e.maxAbsAll, kLevel) << e.levels();
+    EXPECT_LE(e.rms, 0.25 * kLevel) << e.levels();
+  }
+}
+
 TEST(RenderStream, DegenerateCamerasAreRefused) {
   // No view direction or no frame around it: refused with a reason, by renderStream and by
   // renderFile (which could otherwise cull every piece with it and return a blank image). The

@@ -54,7 +54,14 @@ void TileCaster::setup(const Crossing* crossings, const std::vector<size_t>& row
     r.face = c.face;
     r.setPixel(int(c.pixel % W), int(c.pixel / W), dir);
     addWalker(r);
+    return uint32_t(Rays.size() - 1);
   };
+  // Two crossings of a line in one place: two boundary faces there (a crack). Rounding far below
+  // any cell, whatever the offset (camera space).
+  auto together = [](const Crossing& a, const Crossing& b) {
+    return a.face != b.face && std::abs(b.t - a.t) <= 1e-12 * std::max(std::abs(a.t), std::abs(b.t));
+  };
+  std::unordered_map<uint64_t, uint32_t> frontAtGap; // (pixel, run) -> its front walker's gap
   // Per row, the walkers from the front first, then those from the back: a tetrahedron's rays
   // are neighbouring pixels walking the same way, two of them to a cache line.
   for (int row : Band.rows())
@@ -74,7 +81,16 @@ void TileCaster::setup(const Crossing* crossings, const std::vector<size_t>& row
             if (dir > 0) skipSegment(i->pixel, k[0].t, k[1].t, lim);
             continue;
           }
-          addRay(dir > 0 ? k[0] : k[1], dir);
+          const uint32_t w = addRay(dir > 0 ? k[0] : k[1], dir);
+          const uint64_t run = (uint64_t(i->pixel) << 32) | uint64_t(k - i);
+          if (dir > 0 && k > i && together(k[-1], k[0])) { // starts on a crack
+            addGap(w, k[-1].face, kNone);
+            frontAtGap[run] = uint32_t(Gaps.size() - 1);
+          } else if (dir < 0 && k + 2 < j && together(k[1], k[2])) { // ends on one
+            const auto next = frontAtGap.find(run + 2);
+            addGap(w, k[2].face, next == frontAtGap.end() ? kNone : next->second);
+            if (next != frontAtGap.end()) Gaps[next->second].partner = uint32_t(Gaps.size() - 1);
+          }
         }
         i = j;
       }
@@ -83,6 +99,67 @@ void TileCaster::setup(const Crossing* crossings, const std::vector<size_t>& row
   RaysInFlight = Rays.size();
   C.segments = Rays.size() / 2;
   sample(); // every walker is in flight now: often the peak
+}
+
+void TileCaster::addGap(uint32_t walker, uint32_t other, uint32_t partnerGap) {
+  const uint32_t face = Rays[walker].face, id = uint32_t(Gaps.size());
+  Gaps.push_back(Gap{walker, {face, other}, partnerGap, false});
+  for (uint32_t f : {face, other}) {
+    GapsAtFace.emplace(f, id);
+    Faces[f].crack = true;
+  }
+}
+
+/// Tetrahedron d has arrived: walkers of gaps on its boundary faces go where they belong. A
+/// walker on such a face goes there if it enters d through it, else on the other face of its
+/// crack; its partner, the other run's walker in the same place, goes on the face it leaves.
+/// The first tetrahedron on either face of a crack decides for both walkers, before either
+/// tetrahedron can be processed.
+void TileCaster::placeOnCracks(const DecodedTet& d) {
+  for (int k = 0; k < 4; ++k) {
+    if (d.st.face[k].kind != FaceKind::Boundary) continue;
+    const uint32_t fid = uint32_t(d.st.face[k].id);
+    if (!Faces[fid].crack) continue;
+    Faces[fid].crack = false;
+    const int* fv = kFace[k];
+    // The face's normal towards d's fourth vertex (as in spawn()).
+    const double e1[3] = {d.c[fv[1]][0] - d.c[fv[0]][0], d.c[fv[1]][1] - d.c[fv[0]][1], d.c[fv[1]][2] - d.c[fv[0]][2]};
+    const double e2[3] = {d.c[fv[2]][0] - d.c[fv[0]][0], d.c[fv[2]][1] - d.c[fv[0]][1], d.c[fv[2]][2] - d.c[fv[0]][2]};
+    const double e3[3] = {d.c[k][0] - d.c[fv[0]][0], d.c[k][1] - d.c[fv[0]][1], d.c[k][2] - d.c[fv[0]][2]};
+    double nrm[3];
+    cross(e1, e2, nrm);
+    const double side = dot(nrm, e3);
+    if (side == 0) continue; // d has no volume: it tells nothing
+    const auto range = GapsAtFace.equal_range(fid);
+    for (auto it = range.first; it != range.second; ++it) {
+      Gap& g = Gaps[it->second];
+      if (g.placed) continue;
+      g.placed = true;
+      if (g.partner != kNone) Gaps[g.partner].placed = true;
+      const SubRay& r = Rays[g.walker];
+      if (r.done()) continue;
+      const double along = X.view.parallel() ? nrm[2] : nrm[0] * X.view.X(r.i()) + nrm[1] * X.view.Y(r.j()) + nrm[2];
+      const bool enters = (along > 0) == (side > 0) ? r.dir() > 0 : r.dir() < 0;
+      if (enters == (r.face == fid)) continue; // where it belongs (and so is its partner)
+      const uint32_t other = g.face[0] == r.face ? g.face[1] : g.face[0];
+      if (g.partner != kNone && !Rays[Gaps[g.partner].walker].done()) moveWalker(Gaps[g.partner].walker, r.face);
+      moveWalker(g.walker, other);
+    }
+  }
+}
+
+/// A walker not moved yet from face to face `to` (both boundary faces whose tetrahedra have
+/// not been processed).
+void TileCaster::moveWalker(uint32_t ray, uint32_t to) {
+  LiveFace& from = Faces[Rays[ray].face];
+  for (uint32_t* link = &from.rays; *link != kNone; link = &RayNext[*link])
+    if (*link == ray) {
+      *link = RayNext[ray];
+      break;
+    }
+  Rays[ray].face = to;
+  RayNext[ray] = Faces[to].rays;
+  Faces[to].rays = ray;
 }
 
 /// A segment of pixel `pixel`'s line the setup starts no walkers on, [t0, t1]: wholly behind
@@ -593,6 +670,7 @@ void TileCaster::drainQueue() {
 
 void TileCaster::consume(const DecodedTet& d) {
   ++Consumed;
+  if (!Gaps.empty()) placeOnCracks(d);
   if (d.unreachable || !Band.any(d.rowLo, d.rowHi)) closeSides(d, false);
   else if (d.transparent) closeSides(d, true);
   else admit(d);

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace gatun {
@@ -90,6 +91,7 @@ struct LiveFace {
   uint8_t sidesDone = 0;       // tetrahedra on it that are processed (or skipped)
   bool boundary = false;
   bool transparentSide = false; // one side is transparent: walkers end here, or start here
+  bool crack = false;           // a boundary face in the same place as another (TileCaster::Gaps)
   bool processed() const { return boundary || sidesDone > 0; }
 };
 static_assert(sizeof(LiveFace) == 24, "a live face should stay small: there are many");
@@ -210,6 +212,9 @@ private:
   void endAttached(uint32_t face);
   void spawn(uint32_t face, uint32_t into, int k); // walkers on face k of tetrahedron `into`, entering it
   void skipSegment(uint32_t pixel, double t0, double t1, double lim);
+  void addGap(uint32_t walker, uint32_t other, uint32_t partnerGap);
+  void placeOnCracks(const DecodedTet& d);
+  void moveWalker(uint32_t ray, uint32_t to);
   void buildRuns();
   /// The face of g the ray (X, Y) leaves by, having entered by the faces in `entry`, with the
   /// weights of its exit point there; sd gets the ray's six sides.
@@ -238,6 +243,18 @@ private:
   /// Per band pixel, once some segment is left out (skipSegment): no walker is spawned at or
   /// below first, or at or above second.
   std::vector<std::pair<double, double>> Skipped;
+  /// A walker set up on one of two boundary crossings in the same place (a crack: two faces of
+  /// the boundary where a non-conforming mesh leaves a seam, or a cut between two pieces of a
+  /// file runs through zero-volume tetrahedra), between two runs of its ray. Which of the two
+  /// sorted first along the ray is rounding's, and so is which walker of the two runs got which
+  /// face: the first tetrahedron on either face to arrive tells (placeOnCracks).
+  struct Gap {
+    uint32_t walker, face[2]; // the face it was set up on, and the other one
+    uint32_t partner;         // the gap of the other run's walker there (kNone: that run is left out)
+    bool placed;
+  };
+  std::vector<Gap> Gaps;
+  std::unordered_multimap<uint32_t, uint32_t> GapsAtFace; // either face -> gap
   PageArray<double> RunEntry;          // per run: where it starts along the ray
   PageArray<Rgba4> RunColour;
   ChunkedArray<LiveFace> Faces;
