@@ -2,7 +2,7 @@
 // oracle, test/ReferenceRenderer.h) on scenes made from the input. The unit tests fix their
 // hard cases by hand; here the input chooses the lattice (uneven spacing, thin slabs and
 // needles, holes: non-convex meshes, several segments per ray; points jittered; zero-volume and
-// inverted tetrahedra; offsets of 1e6 and 1e9), the point or
+// inverted tetrahedra; cracks; offsets of 1e6 and 1e9), the point or
 // cell scalar, transfer functions whose opacity nodes are not colour nodes, the camera
 // (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh), maybe an
 // opaque depth per pixel, maybe the sampled integrator, maybe a file of several pieces, and
@@ -11,7 +11,9 @@
 // silhouette), finite, with no ray dropped.
 // In its first hours it found two ways walkers were dropped (RenderTest TransparentRegions*),
 // a scalar an ulp off on a colour step (ConstantFieldOnAColourStep) and an eye moved too far
-// at an offset of 1e9 (LargeOffsetGrazingPixel).
+// at an offset of 1e9 (LargeOffsetGrazingPixel); later, walkers dropped at cracks in the boundary
+// (CracksInTheBoundary), cameras no image can be made with (DegenerateCamerasAreRefused), and
+// its own oracle's rays rounded at 1e9 (ReferenceScene::localCamera).
 #include "../test/ImageCompare.h"
 #include "../test/ReferenceRenderer.h"
 #include "../test/RenderMeshes.h"
@@ -88,7 +90,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const bool jitter = in.ConsumeBool();
   const uint64_t flips = !jitter && in.ConsumeBool() ? in.ConsumeIntegral<uint64_t>() : 0;
   spec.flipSplit = [&](int i, int j, int k) { return ((flips >> ((i + 4 * j + 16 * k) % 64)) & 1) != 0; };
-  Mesh mesh = axisLattice(spec);
+  LatticeInfo li;
+  Mesh mesh = axisLattice(spec, &li);
+  // Maybe without those (the last ones): a non-conforming mesh, cracks in its boundary inside.
+  if (li.flatFillers > 0 && in.ConsumeBool()) mesh.tets.resize(mesh.tets.size() - 4 * li.flatFillers);
   if (mesh.tetCount() == 0) return 0;
   // Maybe some tetrahedra inverted (two vertices swapped: the same region, negative volume).
   if (in.ConsumeIntegralInRange<int>(0, 3) == 0) {
