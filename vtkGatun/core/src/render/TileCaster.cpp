@@ -29,6 +29,25 @@ template <typename Array> uint32_t takeSlot(std::vector<uint32_t>& freed, Array&
   return id;
 }
 
+/// The normal of face k of the tetrahedron with vertices c; returns its component towards the
+/// fourth vertex, c[k] (positive: it points inside; 0: no volume).
+double faceNormal(const double (*c)[3], int k, double nrm[3]) {
+  const int* fv = kFace[k];
+  double e[3][3];
+  for (int q = 0; q < 3; ++q) {
+    e[0][q] = c[fv[1]][q] - c[fv[0]][q];
+    e[1][q] = c[fv[2]][q] - c[fv[0]][q];
+    e[2][q] = c[k][q] - c[fv[0]][q];
+  }
+  cross(e[0], e[1], nrm);
+  return dot(nrm, e[2]);
+}
+
+/// The component along pixel (i, j)'s ray direction (forward) of a camera-space vector.
+double alongRay(const ViewFrame& view, const double v[3], int i, int j) {
+  return view.parallel() ? v[2] : v[0] * view.X(i) + v[1] * view.Y(j) + v[2];
+}
+
 } // namespace
 
 TileCaster::TileCaster(const CastContext& ctx, BandRows rows, size_t index)
@@ -121,14 +140,8 @@ void TileCaster::placeOnCracks(const DecodedTet& d) {
     const uint32_t fid = uint32_t(d.st.face[k].id);
     if (!Faces[fid].crack) continue;
     Faces[fid].crack = false;
-    const int* fv = kFace[k];
-    // The face's normal towards d's fourth vertex (as in spawn()).
-    const double e1[3] = {d.c[fv[1]][0] - d.c[fv[0]][0], d.c[fv[1]][1] - d.c[fv[0]][1], d.c[fv[1]][2] - d.c[fv[0]][2]};
-    const double e2[3] = {d.c[fv[2]][0] - d.c[fv[0]][0], d.c[fv[2]][1] - d.c[fv[0]][1], d.c[fv[2]][2] - d.c[fv[0]][2]};
-    const double e3[3] = {d.c[k][0] - d.c[fv[0]][0], d.c[k][1] - d.c[fv[0]][1], d.c[k][2] - d.c[fv[0]][2]};
     double nrm[3];
-    cross(e1, e2, nrm);
-    const double side = dot(nrm, e3);
+    const double side = faceNormal(d.c, k, nrm);
     if (side == 0) continue; // d has no volume: it tells nothing
     const auto range = GapsAtFace.equal_range(fid);
     for (auto it = range.first; it != range.second; ++it) {
@@ -138,8 +151,7 @@ void TileCaster::placeOnCracks(const DecodedTet& d) {
       if (g.partner != kNone) Gaps[g.partner].placed = true;
       const SubRay& r = Rays[g.walker];
       if (r.done()) continue;
-      const double along = X.view.parallel() ? nrm[2] : nrm[0] * X.view.X(r.i()) + nrm[1] * X.view.Y(r.j()) + nrm[2];
-      const bool enters = (along > 0) == (side > 0) ? r.dir() > 0 : r.dir() < 0;
+      const bool enters = (alongRay(X.view, nrm, r.i(), r.j()) > 0) == (side > 0) ? r.dir() > 0 : r.dir() < 0;
       if (enters == (r.face == fid)) continue; // where it belongs (and so is its partner)
       const uint32_t other = g.face[0] == r.face ? g.face[1] : g.face[0];
       if (g.partner != kNone && !Rays[Gaps[g.partner].walker].done()) moveWalker(Gaps[g.partner].walker, r.face);
@@ -292,12 +304,8 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
   const double* c[3] = {t.c[fv[0]], t.c[fv[1]], t.c[fv[2]]};
   // The face's normal towards the tetrahedron's fourth vertex: a ray enters the tetrahedron
   // going forward (dir +1) where its direction has a positive component along it.
-  const double e1[3] = {c[1][0] - c[0][0], c[1][1] - c[0][1], c[1][2] - c[0][2]};
-  const double e2[3] = {c[2][0] - c[0][0], c[2][1] - c[0][1], c[2][2] - c[0][2]};
-  const double e3[3] = {t.c[k][0] - c[0][0], t.c[k][1] - c[0][1], t.c[k][2] - c[0][2]};
   double nrm[3];
-  cross(e1, e2, nrm);
-  if (dot(nrm, e3) < 0)
+  if (faceNormal(t.c, k, nrm) < 0)
     for (double& x : nrm) x = -x;
   const double corners[3][3] = {{c[0][0], c[0][1], c[0][2]}, {c[1][0], c[1][1], c[1][2]}, {c[2][0], c[2][1], c[2][2]}};
   double box[4];
@@ -309,7 +317,7 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
     for (int i = i0; i <= i1; ++i) {
       SubRay r;
       if (!X.view.crossing(i, j, ids, c, r.t)) continue;
-      const double along = X.view.parallel() ? nrm[2] : nrm[0] * X.view.X(i) + nrm[1] * X.view.Y(j) + nrm[2];
+      const double along = alongRay(X.view, nrm, i, j);
       if (along == 0) continue; // in the face's plane: the ray does not enter through it
       // None on a segment the setup left out (wholly behind the rays' origin or beyond their
       // end): with no walker from the segment's far end, this one would walk on alone into
