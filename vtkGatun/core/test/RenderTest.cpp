@@ -1101,11 +1101,13 @@ TEST(RenderStream, TransparentRegionsInside) {
 
 // The fuzzers' scenes below: a lattice with one Float64 scalar "s" (points) or "c" (cells).
 Mesh latticeWith(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& zs,
-                 const std::vector<double>& values, bool cell) {
+                 const std::vector<double>& values, bool cell,
+                 const std::function<bool(int, int, int)>& flipSplit = {}) {
   LatticeSpec spec;
   spec.xs = xs;
   spec.ys = ys;
   spec.zs = zs;
+  spec.flipSplit = flipSplit;
   Mesh m = axisLattice(spec);
   EXPECT_EQ(values.size(), cell ? m.tetCount() : m.pointCount());
   DataArray a;
@@ -1435,6 +1437,37 @@ TEST(RenderStream, CracksInTheBoundary) {
     EXPECT_LE(e.maxAbsAll, kLevel) << e.levels();
     EXPECT_LE(e.rms, 0.25 * kLevel) << e.levels();
   }
+}
+
+TEST(RenderStream, ZeroVolumeNextToTransparent) {
+  // Found by the render fuzzer: four cells, three split the other way round and glued to the
+  // fourth by zero-volume tetrahedra; cell scalars, many cells transparent. A walker spawned
+  // on the face a transparent tetrahedron shares with a zero-volume one took its direction
+  // from the zero-volume one's faces, which cannot tell it, and 18 walkers were dropped. A
+  // tetrahedron without volume is now cast as a transparent one (no ray spends any length in
+  // it): walkers end on its faces and are spawned from them into its neighbours.
+  const Case c = prepare("zero-volume fillers next to transparent cells",
+                         latticeWith({0, 0.54705882352941226, 1.0941176470588241},
+                                     {0, 0.54705882352914159, 0.79705882352914159}, {0, 0.54705882353282242},
+                                     {1, 1, 1, 1, 1, 0.9999540441176471, 0.9882352941176471, 0.98823529411693012,
+                                      0.20000000004565308, 0.39607841242104769, 0.396078431372549,
+                                      0.39607840776443481, 0, 0, 2.9802322387695312e-08, 0, 0, 0, 0, 0,
+                                      2.2737367544323206e-10, 3.7745956112241949e-09},
+                                     true, [](int i, int j, int) { return i + j > 0; }),
+                         true);
+  TransferFunction tf;
+  tf.colorX = {0, 1};
+  tf.colorRGB = {{0.21176470588235294, 0.21176470588235294, 0.21176470588235294}, {0.21176470588235294, 0, 0}};
+  tf.opacityX = {0, 1};
+  tf.opacity = {0, 0.0001983642587219947};
+  tf.unitDistance = 0.014600238183592459;
+  const Camera cam = makeCamera({-0.0379638486841537, -0.186493260448995, -0.31149326044715064},
+                                {0.50540520282916301, 0.35687579106432171, 0.23187579106616216},
+                                {0.88064490306345145, -0.3350108615465805, -0.3350108615465805}, false,
+                                38.588235294117652, 14, 11, 0.023346067134744412, 3.1311785320204413);
+  const RenderCounters k = checkOnTwoThreadsAndOne(c, "perspective 39, outside", cam, tf);
+  EXPECT_EQ(k.tetsTransparent, 7u); // (the zero-volume ones are not counted: their opacity is not 0)
+  EXPECT_EQ(k.raysDropped, 0u);
 }
 
 TEST(RenderStream, DegenerateCamerasAreRefused) {

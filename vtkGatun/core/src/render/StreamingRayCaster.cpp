@@ -234,6 +234,26 @@ void StreamingRayCaster::classify(const double (*c)[3], uint8_t& plus, uint8_t& 
   minus = kReadiness.minus[index];
 }
 
+/// True for a tetrahedron without volume (its vertices in one plane, to rounding: |6V| at most
+/// 1e-13 of its longest edge cubed, as for the reference renderer), which no ray spends any
+/// length in. It is cast as a transparent one: walkers end on its faces and start on them into
+/// its neighbours. Walked through, its faces' normals could not tell a walker spawned into it
+/// which way it goes (the render fuzzer: a zero-volume filler between a transparent cell and an
+/// opaque one dropped 18 walkers).
+bool StreamingRayCaster::flat(const double (*c)[3]) {
+  double e[6][3];
+  const int ends[6][2] = {{1, 0}, {2, 0}, {3, 0}, {2, 1}, {3, 1}, {3, 2}};
+  double longest = 0;
+  for (int n = 0; n < 6; ++n) {
+    for (int q = 0; q < 3; ++q) e[n][q] = c[ends[n][0]][q] - c[ends[n][1]][q];
+    longest = std::max(longest, dot(e[n], e[n]));
+  }
+  double nrm[3];
+  cross(e[0], e[1], nrm);
+  const double volume6 = std::abs(dot(nrm, e[2]));
+  return volume6 <= 1e-13 * longest * std::sqrt(longest);
+}
+
 // True when no pixel ray can cross the tetrahedron: its screen box holds no pixel centre, or the
 // few centres it holds miss every face.
 bool StreamingRayCaster::reachesNoPixel(const uint32_t v[4], const double (*c)[3], bool bounded,
@@ -268,8 +288,9 @@ void StreamingRayCaster::fill(DecodedTet& d) {
   // The rows whose centres the box may hold, a row of margin either side.
   d.rowLo = bounded ? clampedIndex(std::floor(box[2] - 0.5) - 1, Cam.height) : INT_MIN;
   d.rowHi = bounded ? clampedIndex(std::ceil(box[3] - 0.5) + 1, Cam.height) : INT_MAX;
-  d.transparent = Tf.transparentOver(std::min(std::min(d.s[0], d.s[1]), std::min(d.s[2], d.s[3])),
-                                     std::max(std::max(d.s[0], d.s[1]), std::max(d.s[2], d.s[3])));
+  const bool clear = Tf.transparentOver(std::min(std::min(d.s[0], d.s[1]), std::min(d.s[2], d.s[3])),
+                                        std::max(std::max(d.s[0], d.s[1]), std::max(d.s[2], d.s[3])));
+  d.transparent = clear || flat(d.c);
   int n = 0;
   for (int pass = 0; pass < 2; ++pass)
     for (int k = 0; k < 4; ++k) {
@@ -280,7 +301,7 @@ void StreamingRayCaster::fill(DecodedTet& d) {
     }
   ++Decoded;
   FreedAtOnce += d.unreachable || d.transparent ? 1 : 0; // no band keeps either
-  Transparent += d.transparent ? 1 : 0;
+  Transparent += clear ? 1 : 0;
 }
 
 // ---- casting ------------------------------------------------------------------------------
