@@ -217,6 +217,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                  "depth %d, slabs %d\n", size_t(mesh.tetCount()), (unsigned long long)holes, (unsigned long long)flips,
                  int(jitter), cells ? "cell" : "point", far, eo.pieces, ro.threads,
                  ro.integrator == Integrator::Sampled ? "sampled" : "exact", int(!ro.depthLimit.empty()), int(slabs));
+    list("values", values);
+    list("colorX", tf.colorX);
+    std::vector<double> rgb;
+    for (const auto& c : tf.colorRGB) rgb.insert(rgb.end(), c.begin(), c.end());
+    list("colorRGB", rgb);
+    list("opacityX", tf.opacityX);
+    list("opacity", tf.opacity);
+    std::fprintf(stderr, "  unitDistance %.17g\n", tf.unitDistance);
+    list("position", {cam.position[0], cam.position[1], cam.position[2]});
+    list("focalPoint", {cam.focalPoint[0], cam.focalPoint[1], cam.focalPoint[2]});
+    list("viewUp", {cam.viewUp[0], cam.viewUp[1], cam.viewUp[2]});
+    std::fprintf(stderr, "  %s, angle %.17g, scale %.17g, near %.17g, far %.17g\n", cam.parallel ? "parallel" : "perspective",
+                 cam.viewAngle, cam.parallelScale, cam.nearClip, cam.farClip);
   }
   if (countNonFinite(image) != 0) fail("NaN or Inf in the image", cam);
   if (counters.raysDropped != 0) fail("a ray was dropped", cam);
