@@ -217,7 +217,14 @@ void releaseFreedMemory() {
 
 // ---- decoding side ------------------------------------------------------------------------
 
-void StreamingRayCaster::classify(const double (*c)[3], uint8_t& plus, uint8_t& minus) const {
+/// The readiness groups of a tetrahedron (its faces by the sign of their projected area), and
+/// whether it has no volume: vertex 0 within 1e-13 of its distance from face 0's corner a off
+/// that face's plane (to rounding, its vertices in one plane; also when face 0 itself has no
+/// area). No ray spends any length in such a tetrahedron, and it is cast as a transparent one:
+/// walkers end on its faces and start from them into its neighbours. Walked through, its
+/// faces' normals could not tell a walker spawned into it which way it goes (the render
+/// fuzzer: a zero-volume filler between a transparent cell and an opaque one dropped 18).
+void StreamingRayCaster::classify(const double (*c)[3], uint8_t& plus, uint8_t& minus, bool& flat) const {
   int index = 0, pow3 = 1;
   for (int k = 0; k < 4; ++k, pow3 *= 3) {
     const double* a = c[kFace[k][0]];
@@ -229,29 +236,14 @@ void StreamingRayCaster::classify(const double (*c)[3], uint8_t& plus, uint8_t& 
     // Towards the face from the eye (perspective), or along the view (parallel).
     const double sgn = View.parallel() ? n[2] : dot(n, a);
     index += pow3 * (sgn > 0 ? 2 : sgn < 0 ? 0 : 1);
+    if (k == 0) {
+      const double e3[3] = {c[0][0] - a[0], c[0][1] - a[1], c[0][2] - a[2]};
+      const double volume6 = dot(n, e3);
+      flat = volume6 * volume6 <= 1e-26 * dot(n, n) * dot(e3, e3);
+    }
   }
   plus = kReadiness.plus[index];
   minus = kReadiness.minus[index];
-}
-
-/// True for a tetrahedron without volume (its vertices in one plane, to rounding: |6V| at most
-/// 1e-13 of its longest edge cubed, as for the reference renderer), which no ray spends any
-/// length in. It is cast as a transparent one: walkers end on its faces and start on them into
-/// its neighbours. Walked through, its faces' normals could not tell a walker spawned into it
-/// which way it goes (the render fuzzer: a zero-volume filler between a transparent cell and an
-/// opaque one dropped 18 walkers).
-bool StreamingRayCaster::flat(const double (*c)[3]) {
-  double e[6][3];
-  const int ends[6][2] = {{1, 0}, {2, 0}, {3, 0}, {2, 1}, {3, 1}, {3, 2}};
-  double longest = 0;
-  for (int n = 0; n < 6; ++n) {
-    for (int q = 0; q < 3; ++q) e[n][q] = c[ends[n][0]][q] - c[ends[n][1]][q];
-    longest = std::max(longest, dot(e[n], e[n]));
-  }
-  double nrm[3];
-  cross(e[0], e[1], nrm);
-  const double volume6 = std::abs(dot(nrm, e[2]));
-  return volume6 <= 1e-13 * longest * std::sqrt(longest);
 }
 
 // True when no pixel ray can cross the tetrahedron: its screen box holds no pixel centre, or the
@@ -281,7 +273,8 @@ void StreamingRayCaster::fill(DecodedTet& d) {
     d.s[k] = Scalar.cellData ? Cur->cellValue(Scalar.which, uint32_t(std::max(0, Scalar.component))) : scalarOf(d.st.v[k]);
     raw |= d.st.face[k].kind == FaceKind::None;
   }
-  classify(d.c, d.groupPlus, d.groupMinus);
+  bool flat;
+  classify(d.c, d.groupPlus, d.groupMinus, flat);
   double box[4];
   const bool bounded = View.screenBox(d.c, 4, box);
   d.unreachable = raw || reachesNoPixel(d.st.v, d.c, bounded, box);
@@ -290,7 +283,7 @@ void StreamingRayCaster::fill(DecodedTet& d) {
   d.rowHi = bounded ? clampedIndex(std::ceil(box[3] - 0.5) + 1, Cam.height) : INT_MAX;
   const bool clear = Tf.transparentOver(std::min(std::min(d.s[0], d.s[1]), std::min(d.s[2], d.s[3])),
                                         std::max(std::max(d.s[0], d.s[1]), std::max(d.s[2], d.s[3])));
-  d.transparent = clear || flat(d.c);
+  d.transparent = clear || flat;
   int n = 0;
   for (int pass = 0; pass < 2; ++pass)
     for (int k = 0; k < 4; ++k) {

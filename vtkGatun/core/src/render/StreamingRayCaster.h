@@ -60,9 +60,8 @@ private:
 
   // decoding side, per tetrahedron
   void fill(DecodedTet& d);
-  void classify(const double (*c)[3], uint8_t& plus, uint8_t& minus) const;
+  void classify(const double (*c)[3], uint8_t& plus, uint8_t& minus, bool& flat) const;
   bool reachesNoPixel(const uint32_t v[4], const double (*c)[3], bool bounded, const double box[4]) const;
-  static bool flat(const double (*c)[3]);
   double scalarOf(uint32_t v) const;
   // casting
   bool reportProgress(uint64_t consumed); // false: cancelled
