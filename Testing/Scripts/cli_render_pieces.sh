@@ -26,14 +26,15 @@ same() { # within 1/255 per channel, and something drawn
 "$python" - "$1" "$2" <<'PY'
 import sys
 from vtkmodules.vtkIOImage import vtkPNGReader
-from vtkmodules.util.numpy_support import vtk_to_numpy
-def load(p):
+def load(p): # pixels as tuples of channels (no numpy: Debian's python3-vtk9 does not bring it)
     r = vtkPNGReader(); r.SetFileName(p); r.Update()
-    return vtk_to_numpy(r.GetOutput().GetPointData().GetScalars()).astype(int)
+    s = r.GetOutput().GetPointData().GetScalars()
+    return [tuple(int(s.GetComponent(i, c)) for c in range(s.GetNumberOfComponents())) for i in range(s.GetNumberOfTuples())]
 a, b = load(sys.argv[1]), load(sys.argv[2])
-d = abs(a - b).max() if a.shape == b.shape else 999
-print("max difference", d, "levels; pixels", a.shape[0], "; lit", int((a.max(axis=1) > 0).sum()))
-sys.exit(0 if d <= 1 and (a.max(axis=1) > 0).sum() > 100 else 1)
+d = max(abs(x - y) for p, q in zip(a, b) for x, y in zip(p, q)) if len(a) == len(b) and a and len(a[0]) == len(b[0]) else 999
+lit = sum(1 for p in a if max(p) > 0)
+print("max difference", d, "levels; pixels", len(a), "; lit", lit)
+sys.exit(0 if d <= 1 and lit > 100 else 1)
 PY
 }
 same "$temp/one.png" "$temp/four.png" || fail "images differ"
