@@ -1470,6 +1470,57 @@ TEST(RenderStream, ZeroVolumeNextToTransparent) {
   EXPECT_EQ(k.raysDropped, 0u);
 }
 
+TEST(RenderStream, NothingSpawnedOnASegmentLeftOut) {
+  // Found by the render fuzzer: opaque geometry on the near plane (depth 0 everywhere), so the
+  // setup leaves every segment out; a file of two pieces cut through a zero-volume tetrahedron,
+  // cast as transparent, at the very start of a segment; rendered in slabs of one row. The
+  // crossing of the face it shares with its neighbour came out an ulp before that segment's
+  // start, so a walker was spawned there, with no walker from the segment's far end, and was
+  // dropped. Which side of its crossing a walker walks into now decides, to rounding.
+  const Mesh m = latticeWith({0, 0.99999999947362994, 1.4999999994736728}, {0, 0.54705882352941182},
+                             {0, 0.25, 0.50000451512073707},
+                             {0.211761474609375, 0.1875, 0.39607843147350291, 0.3960723876953125, 0, 0, 0,
+                              2.3841857910167092e-07, 1.5258789062499946e-05, 0.99999999985938859,
+                              0.39607840785665399, 1.4016565685892601e-15, 0.39607843137254772, 0.396078431372549, 0,
+                              1.0011717677116394e-08, 0, 3.6023121334841091e-13},
+                             false, [](int i, int, int) { return i == 1; });
+  TransferFunction tf;
+  tf.colorX = {0, 0.39456990559895833, 0.53333332515230369, 1};
+  tf.colorRGB = {{0.396078431372549, 0.396078431372549, 0.39607241130342669},
+                 {3.5882955677982165e-13, 0.39607843137222432, 0.396078431372549},
+                 {0, 2.5629997253417969e-06, 0},
+                 {9.2219196092414163e-11, 0.39456990559895833, 0.53333332515230369}};
+  tf.opacityX = {0, 0.0001220703125, 0.396078431372549, 1};
+  tf.opacity = {0, 0, 0.7578125, 1.4210854715202004e-14};
+  tf.unitDistance = 0.016731042616862559;
+  const Camera cam = makeCamera({3.0941659711781413, 2.5182931358500222, -0.3680763910545326},
+                                {0.72391925683645209, 0.1480465921496493, 0.12451943794531192},
+                                {0.57735026918962584, 0.57735026918962584, 0.57735026918962584}, true,
+                                0.25096563923011322, 14, 11, 0.00083655213076704407, 5.8976925219076604);
+  EncoderOptions eo;
+  eo.pieces = 2;
+  std::vector<uint8_t> bytes;
+  ASSERT_TRUE(encode(m, eo, bytes).isOk());
+  StreamOptions so;
+  so.pointArrays = {"s"};
+  for (const Integrator integrator : {Integrator::Exact, Integrator::Sampled})
+    for (const int threads : {1, 2}) {
+      SCOPED_TRACE(std::to_string(threads) + " thread(s)");
+      FileRenderOptions fo;
+      fo.render.integrator = integrator;
+      fo.render.sampleDistance = 0.0083655213076704402;
+      fo.render.threads = threads;
+      fo.render.depthLimit.assign(size_t(cam.width) * cam.height, 0.f);
+      fo.render.maxWalkerBytes = 48; // a row at a time
+      Image image;
+      FileRenderCounters k;
+      ASSERT_TRUE(renderFile(bytes.data(), bytes.size(), so, ScalarSelection{}, cam, tf, fo, image, &k).isOk());
+      EXPECT_EQ(k.total.raysDropped, 0u);
+      EXPECT_GT(k.total.tetsDecoded, 10 * m.tetCount()) << "not rendered in slabs";
+      EXPECT_EQ(*std::max_element(image.rgba.begin(), image.rgba.end()), 0.f) << "nothing lies in front of the depth";
+    }
+}
+
 TEST(RenderStream, DegenerateCamerasAreRefused) {
   // No view direction or no frame around it: refused with a reason, by renderStream and by
   // renderFile (which could otherwise cull every piece with it and return a blank image). The

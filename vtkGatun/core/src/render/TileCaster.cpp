@@ -324,10 +324,16 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
       // tetrahedra processed from that end, and be dropped. On a segment that is walked, every
       // run needs its walkers at both ends, also where they would deliver nothing (behind the
       // origin): one arriving from the other end meets them, or is dropped.
+      // Which side of t it walks into decides, to rounding: a face at the very start of a
+      // segment left out can lie in the plane of the boundary face that starts it (a
+      // zero-volume tetrahedron there, cast as transparent), and its crossing come out an ulp
+      // before that segment's (the render fuzzer: a walker dropped).
       const int dir = along > 0 ? 1 : -1;
       if (!Skipped.empty()) {
         const std::pair<double, double>& s = Skipped[size_t(Band.local(j)) * size_t(X.view.width) + size_t(i)];
-        if (r.t <= s.first || r.t >= s.second) continue;
+        const double ulps = 1e-12 * std::abs(r.t);
+        if (dir > 0 ? r.t < s.first - ulps || r.t >= s.second - ulps : r.t <= s.first + ulps || r.t > s.second + ulps)
+          continue;
       }
       r.face = fid;
       r.setPixel(i, j, dir);
