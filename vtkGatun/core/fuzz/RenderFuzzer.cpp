@@ -194,10 +194,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // worth, as for an image too large for RenderOptions::maxWalkerBytes). A file of several
   // pieces always goes through renderFile.
   const bool slabs = in.ConsumeIntegralInRange<int>(0, 3) == 0;
+  uint64_t budget = 0;
   if (slabs || eo.pieces > 1) {
     FileRenderOptions fo;
     fo.render = ro;
-    if (slabs) fo.render.maxWalkerBytes = uint64_t(in.ConsumeIntegralInRange<int>(1, 40)) * 48;
+    if (slabs) fo.render.maxWalkerBytes = budget = uint64_t(in.ConsumeIntegralInRange<int>(1, 40)) * 48;
     FileRenderCounters fc;
     if (!renderFile(bytes.data(), bytes.size(), so, scalar, cam, tf, fo, image, &fc).isOk()) fail("the engine failed", cam);
     counters = fc.total;
@@ -230,6 +231,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     list("viewUp", {cam.viewUp[0], cam.viewUp[1], cam.viewUp[2]});
     std::fprintf(stderr, "  %s, angle %.17g, scale %.17g, near %.17g, far %.17g\n", cam.parallel ? "parallel" : "perspective",
                  cam.viewAngle, cam.parallelScale, cam.nearClip, cam.farClip);
+    std::fprintf(stderr, "  sample distance %.17g, walker budget %llu bytes\n", ro.sampleDistance, (unsigned long long)budget);
+    list("depth", std::vector<double>(ro.depthLimit.begin(), ro.depthLimit.end()));
   }
   if (countNonFinite(image) != 0) fail("NaN or Inf in the image", cam);
   if (counters.raysDropped != 0) fail("a ray was dropped", cam);
