@@ -761,6 +761,8 @@ void TileCaster::buildRuns() {
   RayNext.release();
   Ends.release();
   Skipped = {}; // no walker is spawned any more
+  Gaps = {};    // nor placed
+  GapsAtFace = {};
 }
 
 // ---- output -------------------------------------------------------------------------------
@@ -788,7 +790,9 @@ uint64_t TileCaster::bytes() const {
   return Rays.bytesUsed() + RayNext.bytesUsed() + Ends.bytesUsed() + Taker.bytesUsed() +
          Faces.bytes() + Tets.bytes() + Shapes.bytes() +
          TokenFace.capacity() * 4 + (FreeFaces.capacity() + FreeTets.capacity() + Queue.capacity()) * 4 +
-         Skipped.capacity() * sizeof(Skipped[0]);
+         Skipped.capacity() * sizeof(Skipped[0]) + Gaps.capacity() * sizeof(Gap) +
+         GapsAtFace.size() * (sizeof(std::pair<const uint32_t, uint32_t>) + 2 * sizeof(void*)) +
+         GapsAtFace.bucket_count() * sizeof(void*);
 }
 
 void TileCaster::sample() {
