@@ -118,8 +118,9 @@ struct RenderOptions {
 /// What a render did. Tetrahedra "touched" had at least one ray walked through them; "skipped"
 /// none (no pixel ray crosses them, or they are transparent);
 /// of those, "freed at once" cost only their classification: proven unreachable (outside the
-/// view or between pixel centres), transparent, or without volume (cast as transparent ones). touched + skipped = decoded. "forced"
-/// were processed at the end without being ready (visibility cycles, degenerate cases).
+/// view or between pixel centres), transparent, or without volume (cast as transparent ones).
+/// touched + skipped = decoded. "forced" were processed at the end without being ready
+/// (visibility cycles, degenerate cases).
 /// "transparent" tetrahedra have zero opacity over their whole scalar range: like unreachable
 /// ones they are never kept; a ray's visible run ends on their faces and a new one starts past
 /// them ("raysSpawned": walkers started on faces shared with a transparent tetrahedron).

@@ -218,9 +218,9 @@ void releaseFreedMemory() {
 // ---- decoding side ------------------------------------------------------------------------
 
 /// The readiness groups of a tetrahedron (its faces by the sign of their projected area), and
-/// whether it has no volume: vertex 0 within 1e-13 of its distance from face 0's corner a off
-/// that face's plane (to rounding, its vertices in one plane; also when face 0 itself has no
-/// area). No ray spends any length in such a tetrahedron, and it is cast as a transparent one:
+/// whether it has no volume: vertex 0 off face 0's plane by at most 1e-13 of its distance from
+/// that face's first corner (its four vertices in one plane, to rounding; also when face 0 has
+/// no area). No ray spends any length in such a tetrahedron, and it is cast as a transparent one:
 /// walkers end on its faces and start from them into its neighbours. Walked through, its
 /// faces' normals could not tell a walker spawned into it which way it goes (the render
 /// fuzzer: a zero-volume filler between a transparent cell and an opaque one dropped 18).

@@ -240,8 +240,9 @@ private:
   };
   PageArray<PixelTaken> Taker;
   std::vector<uint32_t> PixelRuns;     // per band pixel: first run (after finish())
-  /// Per band pixel, once some segment is left out (skipSegment): no walker is spawned at or
-  /// below first, or at or above second.
+  /// Per band pixel, once some segment is left out (skipSegment): no walker is spawned into
+  /// the line up to first, or from second on (to rounding, by the side of its crossing it
+  /// walks into: spawn()).
   std::vector<std::pair<double, double>> Skipped;
   /// A walker set up on one of two boundary crossings in the same place (a crack: two faces of
   /// the boundary where a non-conforming mesh leaves a seam, or a cut between two pieces of a
