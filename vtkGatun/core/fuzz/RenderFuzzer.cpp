@@ -12,8 +12,10 @@
 // In its first hours it found two ways walkers were dropped (RenderTest TransparentRegions*),
 // a scalar an ulp off on a colour step (ConstantFieldOnAColourStep) and an eye moved too far
 // at an offset of 1e9 (LargeOffsetGrazingPixel); later, walkers dropped at cracks in the boundary
-// (CracksInTheBoundary), cameras no image can be made with (DegenerateCamerasAreRefused), and
-// its own oracle's rays rounded at 1e9 (ReferenceScene::localCamera).
+// (CracksInTheBoundary), next to zero-volume tetrahedra (ZeroVolumeNextToTransparent,
+// NothingSpawnedOnASegmentLeftOut), cameras no image can be made with
+// (DegenerateCamerasAreRefused), and its own oracle's rays rounded at 1e9
+// (ReferenceScene::localCamera). GATUN_FUZZ_VERBOSE=1 prints a scene, for a test of a finding.
 #include "../test/ImageCompare.h"
 #include "../test/ReferenceRenderer.h"
 #include "../test/RenderMeshes.h"
