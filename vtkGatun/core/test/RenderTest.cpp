@@ -1521,6 +1521,52 @@ TEST(RenderStream, NothingSpawnedOnASegmentLeftOut) {
     }
 }
 
+TEST(RenderStream, NothingSpawnedBehindTheOrigin) {
+  // Found by the render fuzzer: a slab 6.8e-5 thick, one cell split the other way round and
+  // glued by zero-volume tetrahedra (cast as transparent), in a file of two pieces, seen from
+  // just below. A pixel's line has a segment of one piece wholly behind the rays' origin, which
+  // the setup leaves out, ending in the plane of a zero-volume tetrahedron's face; the
+  // crossing of that face came out 1e-13 past the segment's end (thin faces amplify rounding),
+  // beyond a tolerance of 1e-12 of t, so a walker was spawned there and dropped. The tolerance
+  // is now 1e-9 of the face's coordinates.
+  const Mesh m = latticeWith({0, 0.54705882352941182, 1.2406020220588236}, {0, 0.70882352941176474, 1.4176470588235295},
+                             {0, 6.8437497025908842e-05},
+                             {0.39607843132963516, 0.21176470588235294, 0.21176470588235294, 2.8213595641615047e-10,
+                              0.21176470588235294, 0.21176470588235294, 0.21176470588235294, 0.21176470588235294,
+                              0.21176470588235294, 0.21176475286483765, 0.21176470588235294, 0.21176470588235294,
+                              0.21176470588235294, 0, 0.39453727016134149, 0.16560967038659585, 0.4823529411764706,
+                              0.21176470588235294},
+                             false, [](int i, int j, int) { return i == 0 && j == 1; });
+  ASSERT_EQ(m.tetCount(), 22u);
+  const TransferFunction tf = constantTf({0.21176470588235294, 0.21176470588235294, 0.21176470588235294},
+                                         0.21176470588235294, 0.4177670704112908);
+  const Camera cam = makeCamera({0.4427988761637151, 0.5312174781482828, -0.1543101125391752},
+                                {0.47901373920596468, 0.56753625758831761, -0.14125305307493422},
+                                {-0.89088430780249139, -0.32117544043561774, -0.32120318580652735}, true,
+                                0.28257454364689433, 14, 11, 0.00094191514548964776, 2.8786704480139162);
+  EncoderOptions eo;
+  eo.pieces = 2;
+  std::vector<uint8_t> bytes;
+  ASSERT_TRUE(encode(m, eo, bytes).isOk());
+  StreamOptions so;
+  so.pointArrays = {"s"};
+  const ReferenceScene scene(m, pointValues(m, "s"), ScalarLocation::Points);
+  ReferenceOptions refOptions;
+  refOptions.envelopeShift = envelopeShiftOf(cam);
+  const ReferenceImage ref = renderReferenceFull(scene, cam, tf, refOptions);
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " thread(s)");
+    FileRenderOptions fo;
+    fo.render.threads = threads;
+    Image image;
+    FileRenderCounters k;
+    ASSERT_TRUE(renderFile(bytes.data(), bytes.size(), so, ScalarSelection{}, cam, tf, fo, image, &k).isOk());
+    EXPECT_EQ(k.total.raysDropped, 0u);
+    const ImageErrors e = compareToRange(image, ref.lo, ref.hi);
+    EXPECT_LE(e.maxAbsAll, kLevel) << e.levels();
+  }
+}
+
 TEST(RenderStream, DegenerateCamerasAreRefused) {
   // No view direction or no frame around it: refused with a reason, by renderStream and by
   // renderFile (which could otherwise cull every piece with it and return a blank image). The

@@ -307,6 +307,9 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
   double nrm[3];
   if (faceNormal(t.c, k, nrm) < 0)
     for (double& x : nrm) x = -x;
+  double scale = 0; // of the face's coordinates
+  for (const double* p : c)
+    for (int q = 0; q < 3; ++q) scale = std::max(scale, std::abs(p[q]));
   const double corners[3][3] = {{c[0][0], c[0][1], c[0][2]}, {c[1][0], c[1][1], c[1][2]}, {c[2][0], c[2][1], c[2][2]}};
   double box[4];
   const bool bounded = X.view.screenBox(corners, 3, box);
@@ -324,14 +327,16 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
       // tetrahedra processed from that end, and be dropped. On a segment that is walked, every
       // run needs its walkers at both ends, also where they would deliver nothing (behind the
       // origin): one arriving from the other end meets them, or is dropped.
-      // Which side of t it walks into decides, to rounding: a face at the very start of a
-      // segment left out can lie in the plane of the boundary face that starts it (a
-      // zero-volume tetrahedron there, cast as transparent), and its crossing come out an ulp
-      // before that segment's (the render fuzzer: a walker dropped).
+      // Which side of t it walks into decides, to rounding: a face at the very end of a
+      // segment left out can lie in the plane of the boundary face that ends it (a
+      // zero-volume tetrahedron there, cast as transparent), and its crossing come out just
+      // past that segment's (the render fuzzer: walkers dropped). The rounding is that of the
+      // face's camera-space coordinates, amplified on thin faces (hence 1e-9 of them, not of t,
+      // which is 0 at the rays' origin).
       const int dir = along > 0 ? 1 : -1;
       if (!Skipped.empty()) {
         const std::pair<double, double>& s = Skipped[size_t(Band.local(j)) * size_t(X.view.width) + size_t(i)];
-        const double ulps = 1e-12 * std::abs(r.t);
+        const double ulps = 1e-9 * scale;
         if (dir > 0 ? r.t < s.first - ulps || r.t >= s.second - ulps : r.t <= s.first + ulps || r.t > s.second + ulps)
           continue;
       }
