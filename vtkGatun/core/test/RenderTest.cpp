@@ -652,6 +652,17 @@ TEST(ImageCompare, FiguresAndWriters) {
 
 namespace {
 
+/// The mesh in `pieces` pieces, with the encoder's defaults (the original order kept: the
+/// pieces tests were found that way).
+std::vector<uint8_t> encodeInPieces(const Mesh& m, uint32_t pieces) {
+  std::vector<uint8_t> bytes;
+  EncoderOptions o;
+  o.pieces = pieces;
+  const Status s = encode(m, o, bytes);
+  EXPECT_TRUE(s.isOk()) << s.message();
+  return bytes;
+}
+
 std::vector<uint8_t> encodeMesh(const Mesh& m) {
   std::vector<uint8_t> bytes;
   EncoderOptions o;
@@ -1420,10 +1431,7 @@ TEST(RenderStream, CracksInTheBoundary) {
   const Case c = prepare("lattice with cracks", cracked);
   for (const Camera& cam : views) checkView(c, "one piece", cam, kTf);
   // The glued mesh in pieces: the cuts run through the zero-volume tetrahedra.
-  EncoderOptions eo;
-  eo.pieces = 4;
-  std::vector<uint8_t> bytes;
-  ASSERT_TRUE(encode(glued, eo, bytes).isOk());
+  const std::vector<uint8_t> bytes = encodeInPieces(glued, 4);
   const ReferenceScene scene(glued, pointValues(glued, "s"), ScalarLocation::Points);
   StreamOptions so;
   so.pointArrays = {"s"};
@@ -1497,10 +1505,7 @@ TEST(RenderStream, NothingSpawnedOnASegmentLeftOut) {
                                 {0.72391925683645209, 0.1480465921496493, 0.12451943794531192},
                                 {0.57735026918962584, 0.57735026918962584, 0.57735026918962584}, true,
                                 0.25096563923011322, 14, 11, 0.00083655213076704407, 5.8976925219076604);
-  EncoderOptions eo;
-  eo.pieces = 2;
-  std::vector<uint8_t> bytes;
-  ASSERT_TRUE(encode(m, eo, bytes).isOk());
+  const std::vector<uint8_t> bytes = encodeInPieces(m, 2);
   StreamOptions so;
   so.pointArrays = {"s"};
   for (const Integrator integrator : {Integrator::Exact, Integrator::Sampled})
@@ -1544,10 +1549,7 @@ TEST(RenderStream, NothingSpawnedBehindTheOrigin) {
                                 {0.47901373920596468, 0.56753625758831761, -0.14125305307493422},
                                 {-0.89088430780249139, -0.32117544043561774, -0.32120318580652735}, true,
                                 0.28257454364689433, 14, 11, 0.00094191514548964776, 2.8786704480139162);
-  EncoderOptions eo;
-  eo.pieces = 2;
-  std::vector<uint8_t> bytes;
-  ASSERT_TRUE(encode(m, eo, bytes).isOk());
+  const std::vector<uint8_t> bytes = encodeInPieces(m, 2);
   StreamOptions so;
   so.pointArrays = {"s"};
   const ReferenceScene scene(m, pointValues(m, "s"), ScalarLocation::Points);
