@@ -1447,6 +1447,28 @@ TEST(RenderStream, CracksInTheBoundary) {
   }
 }
 
+TEST(RenderStream, NearPlaneOnACrack) {
+  // The near plane through a crack: both crossings there lie at t = 0 (the ray parameter counts
+  // from the near plane), each rounded from depths of about 2.5, and which sorts first is
+  // rounding's. A tolerance relative to t itself took them for two separate boundary crossings.
+  LatticeSpec spec;
+  spec.xs = spec.ys = spec.zs = {0, 0.3, 0.55, 1};
+  spec.flipSplit = [](int i, int j, int k) { return (i + 2 * j + k) % 3 == 0; };
+  LatticeInfo li;
+  Mesh cracked = axisLattice(spec, &li);
+  ASSERT_GT(li.flatFillers, 0u);
+  addPointScalar(cracked, "s", smoothField);
+  cracked.tets.resize(cracked.tets.size() - 4 * li.flatFillers);
+  const Case c = prepare("lattice with cracks, near plane on one", cracked);
+  for (double plane : {0.55, 0.3}) {
+    const double depth = 3 - plane;
+    checkView(c, "parallel, near plane on z = " + std::to_string(plane),
+              makeCamera({0.47, 0.52, 3}, {0.47, 0.52, 0}, {0, 1, 0}, true, 0.6, 40, 32, depth, 100), kTf);
+    checkView(c, "perspective, near plane on z = " + std::to_string(plane),
+              makeCamera({0.45, 0.51, 3}, {0.5, 0.5, 0.5}, {0, 1, 0}, false, 30, 40, 32, depth, 100), kTf);
+  }
+}
+
 TEST(RenderStream, ZeroVolumeNextToTransparent) {
   // Found by the render fuzzer: four cells, three split the other way round and glued to the
   // fourth by zero-volume tetrahedra; cell scalars, many cells transparent. A walker spawned

@@ -75,10 +75,17 @@ void TileCaster::setup(const Crossing* crossings, const std::vector<size_t>& row
     addWalker(r);
     return uint32_t(Rays.size() - 1);
   };
-  // Two crossings of a line in one place: two boundary faces there (a crack). Rounding far below
-  // any cell, whatever the offset (camera space).
-  auto together = [](const Crossing& a, const Crossing& b) {
-    return a.face != b.face && std::abs(b.t - a.t) <= 1e-12 * std::max(std::abs(a.t), std::abs(b.t));
+  // Two crossings of a line in one place: two boundary faces there (a crack). A crossing's t is
+  // rounded from its depth, whose rounding is that of the camera-space coordinates (thin faces
+  // amplify it), not of t: t counts from the near plane and is 0 where a crack lies on it (test
+  // NearPlaneOnACrack). So the tolerance is 1e-9 of the depth's share of t (t plus the ray's
+  // stretch from the eye's plane to the near plane), as in spawn(). Taking two crossings that
+  // are merely close for a crack costs nothing: placeOnCracks() moves only walkers that the
+  // first tetrahedron to arrive says are on the wrong face, and apart crossings sort right.
+  auto together = [&](const Crossing& a, const Crossing& b) {
+    const double depthScale = std::max(std::abs(a.t), std::abs(b.t)) +
+                              std::abs(X.view.rayT(int(a.pixel % W), int(a.pixel / W), 0.0));
+    return a.face != b.face && std::abs(b.t - a.t) <= 1e-9 * depthScale;
   };
   std::unordered_map<uint64_t, uint32_t> frontAtGap; // (pixel, run) -> its front walker's gap
   // Per row, the walkers from the front first, then those from the back: a tetrahedron's rays
