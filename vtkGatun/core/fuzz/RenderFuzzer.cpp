@@ -4,7 +4,8 @@
 // needles, holes: non-convex meshes, several segments per ray; points jittered; zero-volume and
 // inverted tetrahedra; cracks; offsets of 1e6 and 1e9), the point or
 // cell scalar, transfer functions whose opacity nodes are not colour nodes, the camera
-// (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh), maybe an
+// (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh or lying on
+// one of the lattice's planes, along an axis or not), maybe an
 // opaque depth per pixel, maybe the sampled integrator, maybe a file of several pieces, and
 // maybe a walker budget that renders the image in slabs of rows. The engine must stream the
 // file to an image within 1/255 of the reference's envelope (which holds both answers at a
@@ -15,7 +16,9 @@
 // (CracksInTheBoundary), next to zero-volume tetrahedra (ZeroVolumeNextToTransparent,
 // NothingSpawnedOnASegmentLeftOut), cameras no image can be made with
 // (DegenerateCamerasAreRefused), and its own oracle's rays rounded at 1e9
-// (ReferenceScene::localCamera). GATUN_FUZZ_VERBOSE=1 prints a scene, for a test of a finding.
+// (ReferenceScene::localCamera); given views along an axis and near planes on the lattice's
+// planes, a sample at t = 0 taken or not by an ulp (SampledNearPlaneOnAFace).
+// GATUN_FUZZ_VERBOSE=1 prints a scene, for a test of a finding.
 #include "../test/ImageCompare.h"
 #include "../test/ReferenceRenderer.h"
 #include "../test/RenderMeshes.h"
@@ -149,6 +152,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   cam.viewAngle = 20 + 60 * in.ConsumeProbability<double>();
   cam.nearClip = radius * 1e-3 * (1 + 100 * in.ConsumeProbability<double>());
   cam.farClip = dist + 3 * radius;
+  // Maybe along an axis (rays along the lattice's faces and edges), maybe with the near plane
+  // on one of its planes (crossings at t = 0, two at once where that plane has a crack).
+  if (in.ConsumeIntegralInRange<int>(0, 3) == 0) {
+    const int a = in.ConsumeIntegralInRange<int>(0, 2);
+    const double sign = in.ConsumeBool() ? 1 : -1;
+    for (int k = 0; k < 3; ++k) {
+      cam.position[k] = cam.focalPoint[k] + (k == a ? sign * dist : 0);
+      cam.viewUp[k] = k == (a + 1) % 3 ? 1 : 0;
+    }
+    const std::vector<double>& planes = a == 0 ? spec.xs : a == 1 ? spec.ys : spec.zs;
+    const double plane = planes[in.ConsumeIntegralInRange<size_t>(0, planes.size() - 1)];
+    const double depth = sign * (cam.position[a] - plane);
+    if (in.ConsumeBool() && depth > 0) cam.nearClip = depth;
+  }
   cam.width = 14;
   cam.height = 11;
   // Maybe far from the origin, with cells of about one unit (double coordinates: 1e9 leaves
