@@ -376,7 +376,11 @@ RefRgba samplePieces(const TransferFunction& tf, const std::vector<RefPiece>& pi
   long double r = 0, g = 0, b = 0, transmit = 1;
   for (const RefPiece& p : pieces) {
     if (!(p.t1 > p.t0)) continue;
-    for (double k = std::ceil(p.t0 / step), t = k * step; t < p.t1; t = (++k) * step) {
+    // The first middle of a step, (k + 1/2) step, at or after t0 (as the engine finds it).
+    double k = std::ceil(p.t0 / step - 0.5);
+    if ((k + 0.5) * step < p.t0) ++k;
+    else if ((k - 0.5) * step >= p.t0) --k;
+    for (double t = (k + 0.5) * step; t < p.t1; t = (++k + 0.5) * step) {
       const long double s = p.s0 + ((long double)p.s1 - p.s0) * ((long double)t - p.t0) / ((long double)p.t1 - p.t0);
       const long double alpha = -std::expm1(-(long double)tf.opacityAt(double(s)) / tf.unitDistance * step);
       const std::array<double, 3> c = tf.color(double(s));

@@ -195,14 +195,14 @@ TEST(ReferenceRenderer, PieceSplitAndNodesComposeExactly) {
 }
 
 TEST(ReferenceRenderer, SampledModelByHand) {
-  // Samples at the multiples of the step, each in the piece that holds it ([t0, t1)): pieces of
-  // constant colour [0.1h, 2.5h) and [2.5h, 4h) hold the samples at h, 2h and at 3h; one at 0
-  // would be outside both.
+  // Samples at the middles of the steps, each in the piece that holds it ([t0, t1)): pieces of
+  // constant colour [0.6h, 3h) and [3h, 4h) hold the samples at 1.5h, 2.5h and at 3.5h; one at
+  // 0.5h would be outside both.
   const double h = 0.1, tau = 0.8, alpha = -std::expm1(-tau * h);
   TransferFunction tf = linearTf(0.4, 0.5); // opacity 0.4 s per 0.5: tau = 0.8 at s = 1
   std::vector<RefPiece> pieces(2);
-  pieces[0] = {0.1 * h, 2.5 * h, 1, 1, 0};
-  pieces[1] = {2.5 * h, 4 * h, 1, 1, 1};
+  pieces[0] = {0.6 * h, 3 * h, 1, 1, 0};
+  pieces[1] = {3 * h, 4 * h, 1, 1, 1};
   const RefRgba c = samplePieces(tf, pieces, h);
   const double a = 1 - std::pow(1 - alpha, 3);
   EXPECT_NEAR(double(c.a), a, 1e-15);
@@ -1466,6 +1466,49 @@ TEST(RenderStream, NearPlaneOnACrack) {
               makeCamera({0.47, 0.52, 3}, {0.47, 0.52, 0}, {0, 1, 0}, true, 0.6, 40, 32, depth, 100), kTf);
     checkView(c, "perspective, near plane on z = " + std::to_string(plane),
               makeCamera({0.45, 0.51, 3}, {0.5, 0.5, 0.5}, {0, 1, 0}, false, 30, 40, 32, depth, 100), kTf);
+  }
+}
+
+TEST(RenderStream, SampledNearPlaneOnAFace) {
+  // Found by the render fuzzer: a cube of side 1e-6 seen along an axis with the near plane on
+  // its far face, the sampled integrator. The rays' segments end at t = 0, to rounding, and a
+  // sample at t = 0 (samples were at the multiples of the step) was taken or not by an ulp:
+  // 1.25 levels against the reference's sampled model on 3% of the pixels. Samples are now at
+  // the middles of the steps.
+  const double side = 9.9999999999999995e-07;
+  const Case c = prepare("cube of 1e-6, near plane on its far face",
+                         latticeWith({0, side}, {0, side}, {0, side}, {0, 0, 0, 0.9963836669921875, 0}, true), true);
+  TransferFunction tf;
+  tf.colorX = {0, 1};
+  tf.colorRGB = {{0, 0, 3.5398658830565477e-15}, {1, 0.27059541590073527, 0.74117647058823533}};
+  tf.opacityX = {0, 1};
+  tf.opacity = {0.74117647058823533, 0.74117647058823533};
+  tf.unitDistance = 1.3010758125090921e-06;
+  const double mid = 5.6265948509734465e-07, step = 8.6631923205541193e-09;
+  const Camera cam = makeCamera({-2.9447434002273342e-06, mid, mid}, {mid, mid, mid}, {0, 1, 0}, false,
+                                64.469672707950366, 14, 11, 3.9447434002273339e-06, 6.1054790966779946e-06);
+  ReferenceOptions ro;
+  ro.envelopeShift = envelopeShiftOf(cam);
+  ro.sampleStep = step;
+  const ReferenceImage ref = renderReferenceFull(*c.scene, cam, tf, ro);
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " thread(s)");
+    TetStream stream;
+    StreamOptions so;
+    so.cellArrays = {"c"};
+    ASSERT_TRUE(stream.open(c.bytes.data(), c.bytes.size(), so).isOk());
+    ScalarSelection sel;
+    sel.cellData = true;
+    RenderOptions o;
+    o.integrator = Integrator::Sampled;
+    o.sampleDistance = step;
+    o.threads = threads;
+    Image image;
+    RenderCounters k;
+    ASSERT_TRUE(renderStream(stream, sel, cam, tf, o, image, &k).isOk());
+    EXPECT_EQ(k.raysDropped, 0u);
+    const ImageErrors e = compareToRange(image, ref.lo, ref.hi);
+    EXPECT_LE(e.maxAbsAll, kLevel) << e.levels();
   }
 }
 

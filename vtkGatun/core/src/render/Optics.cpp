@@ -169,8 +169,15 @@ Rgba integrateExact(const TransferFunction& tf, double s0, double s1, double L) 
 Rgba integrateSampled(const TransferFunction& tf, double s0, double s1, double t0, double t1, double step) {
   Rgba acc;
   if (!(t1 > t0) || !(step > 0)) return acc;
-  double k = std::ceil(t0 / step);
-  for (double t = k * step; t < t1; t = (++k) * step) {
+  // Samples at the middles of the steps, (k + 1/2) step, not at their starts: none at t = 0, the
+  // near plane, where segments it clips start and segments just behind it end, at rounding's
+  // length (a sample there was taken or not by an ulp: the render fuzzer, 1.25 levels). A
+  // sample then also stands for its step's middle. The first is the first at or after t0,
+  // whatever the division rounded to, so adjacent pieces share no sample and lose none.
+  double k = std::ceil(t0 / step - 0.5);
+  if ((k + 0.5) * step < t0) ++k;
+  else if ((k - 0.5) * step >= t0) --k;
+  for (double t = (k + 0.5) * step; t < t1; t = (++k + 0.5) * step) {
     const double s = s0 + (s1 - s0) * (t - t0) / (t1 - t0);
     const double tau = tf.opacityAt(s) / tf.unitDistance;
     const double alpha = -std::expm1(-tau * step);
