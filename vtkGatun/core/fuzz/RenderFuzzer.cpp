@@ -1,8 +1,9 @@
 // libFuzzer target: the streaming ray caster against the float64 reference renderer (the tests'
 // oracle, test/ReferenceRenderer.h) on scenes made from the input. The unit tests fix their
-// hard cases by hand; here the input chooses the lattice (uneven spacing, thin slabs and
-// needles, holes: non-convex meshes, several segments per ray; points jittered; zero-volume and
-// inverted tetrahedra; cracks; offsets of 1e6 and 1e9), the point or
+// hard cases by hand; here the input chooses the mesh, a lattice (uneven spacing, thin slabs and
+// needles, holes: non-convex meshes, several segments per ray; points jittered; zero-volume
+// tetrahedra; cracks) or one of TetGen's meshes of two non-convex shapes (when tetgen is
+// installed), maybe with inverted tetrahedra, maybe at an offset of 1e6 or 1e9, the point or
 // cell scalar, transfer functions whose opacity nodes are not colour nodes, the camera
 // (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh or lying on
 // one of the lattice's planes, along an axis or not), maybe an
@@ -22,6 +23,7 @@
 #include "../test/ImageCompare.h"
 #include "../test/ReferenceRenderer.h"
 #include "../test/RenderMeshes.h"
+#include "../test/TetGenShapes.h"
 #include "gatun/Gatun.h"
 
 #include <fuzzer/FuzzedDataProvider.h>
@@ -32,6 +34,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <vector>
 
 namespace {
@@ -78,11 +81,18 @@ std::array<double, 3> unitVector(FuzzedDataProvider& in) {
   __builtin_trap();
 }
 
-} // namespace
+/// What the input built its mesh from: the mesh, per axis the planes a view along that axis may
+/// put its near plane on (the lattice's, or the bounding box's), and how it was made (for
+/// GATUN_FUZZ_VERBOSE).
+struct MeshChoice {
+  Mesh mesh;
+  std::array<std::vector<double>, 3> planes;
+  std::string what;
+};
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  FuzzedDataProvider in(data, size);
-  // The mesh: a lattice with uneven spacing and, maybe, cells left out.
+/// A lattice with uneven spacing and, maybe, cells left out, split the other way round, glued
+/// or not (cracks), points jittered.
+MeshChoice latticeFromInput(FuzzedDataProvider& in) {
   LatticeSpec spec;
   spec.xs = axis(in);
   spec.ys = axis(in);
@@ -96,9 +106,117 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const uint64_t flips = !jitter && in.ConsumeBool() ? in.ConsumeIntegral<uint64_t>() : 0;
   spec.flipSplit = [&](int i, int j, int k) { return ((flips >> ((i + 4 * j + 16 * k) % 64)) & 1) != 0; };
   LatticeInfo li;
-  Mesh mesh = axisLattice(spec, &li);
+  MeshChoice c;
+  c.mesh = axisLattice(spec, &li);
+  c.planes = {spec.xs, spec.ys, spec.zs};
   // Maybe without those (the last ones): a non-conforming mesh, cracks in its boundary inside.
-  if (li.flatFillers > 0 && in.ConsumeBool()) mesh.tets.resize(mesh.tets.size() - 4 * li.flatFillers);
+  const bool cracked = li.flatFillers > 0 && in.ConsumeBool();
+  if (cracked) c.mesh.tets.resize(c.mesh.tets.size() - 4 * li.flatFillers);
+  // Maybe every point moved by up to 8% of the smallest step (no longer axis aligned; small
+  // enough that the tetrahedra still tile the lattice's domain, as the reference assumes).
+  if (jitter) {
+    double step = 1;
+    for (const auto* a : {&spec.xs, &spec.ys, &spec.zs})
+      for (size_t i = 1; i < a->size(); ++i) step = std::min(step, (*a)[i] - (*a)[i - 1]);
+    double* xyz = c.mesh.points.data<double>();
+    for (size_t k = 0; k < 3 * size_t(c.mesh.pointCount()); ++k)
+      xyz[k] += 0.08 * step * (2 * in.ConsumeProbability<double>() - 1);
+  }
+  char what[160];
+  std::snprintf(what, sizeof what, "lattice, holes %llx, flips %llx%s, jitter %d", (unsigned long long)holes,
+                (unsigned long long)flips, cracked ? " (fillers removed)" : "", int(jitter));
+  c.what = what;
+  return c;
+}
+
+/// TetGen's meshes of two non-convex shapes, made once (LLVMFuzzerInitialize): the L-shaped slab
+/// with holes and the box with a cavity of the render tests (several segments per ray,
+/// re-entry; tetrahedra of every shape, not a lattice's). Empty without tetgen.
+std::vector<Mesh>& tetgenMeshes() {
+  static std::vector<Mesh> meshes;
+  return meshes;
+}
+
+MeshChoice tetgenFromInput(FuzzedDataProvider& in) {
+  const std::vector<Mesh>& all = tetgenMeshes();
+  const size_t which = in.ConsumeIntegralInRange<size_t>(0, all.size() - 1);
+  MeshChoice c;
+  c.mesh = all[which];
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  const double* xyz = c.mesh.points.data<double>();
+  for (size_t p = 0; p < size_t(c.mesh.pointCount()); ++p)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], xyz[3 * p + size_t(k)]);
+      hi[k] = std::max(hi[k], xyz[3 * p + size_t(k)]);
+    }
+  for (int k = 0; k < 3; ++k) c.planes[size_t(k)] = {lo[k], hi[k]};
+  c.what = "tetgen mesh " + std::to_string(which);
+  return c;
+}
+
+/// Per point (or per cell, at its centroid) 0.5 + 0.5 sin(k . p + phase), k of up to 8 waves
+/// across the mesh, maybe snapped to a few levels (plateaus, values on the nodes).
+std::vector<double> waveField(FuzzedDataProvider& in, const Mesh& mesh, bool cells) {
+  double k[3], phase = 6.3 * in.ConsumeProbability<double>();
+  for (double& c : k) c = 50 * (in.ConsumeProbability<double>() - 0.5);
+  const int levels = in.ConsumeBool() ? in.ConsumeIntegralInRange<int>(1, 4) : 0;
+  const double* xyz = mesh.points.data<double>();
+  auto at = [&](const double p[3]) {
+    const double v = 0.5 + 0.5 * std::sin(k[0] * p[0] + k[1] * p[1] + k[2] * p[2] + phase);
+    return levels > 0 ? std::round(v * levels) / levels : v;
+  };
+  std::vector<double> values;
+  if (!cells) {
+    for (size_t p = 0; p < size_t(mesh.pointCount()); ++p) values.push_back(at(xyz + 3 * p));
+    return values;
+  }
+  for (size_t t = 0; t < mesh.tetCount(); ++t) {
+    double c[3] = {0, 0, 0};
+    for (int v = 0; v < 4; ++v)
+      for (int q = 0; q < 3; ++q) c[q] += 0.25 * xyz[3 * size_t(mesh.tets[4 * t + size_t(v)]) + size_t(q)];
+    values.push_back(at(c));
+  }
+  return values;
+}
+
+} // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  char dir[] = "/tmp/gatun_render_fuzzer_XXXXXX";
+  if (!mkdtemp(dir)) return 0;
+  // Each shape without quality constraints (TetGen's constrained Delaunay tetrahedra: slivers
+  // and needles) and with them (a few hundred tetrahedra at most: the reference's cost is the
+  // pixels times the tetrahedra).
+  const std::string slab = holedSlabPoly(), box = cavityBoxPoly();
+  const struct {
+    const std::string& poly;
+    const char* switches;
+    double scale;
+  } shapes[] = {{slab, "p", 0.25}, {box, "p", 1.0 / 3}, {slab, "pq1.4", 0.25}, {box, "pq1.4", 1.0 / 3},
+                {slab, "pq1.4a0.2", 0.25}};
+  for (size_t n = 0; n < std::size(shapes); ++n) {
+    std::string error;
+    Mesh m = tetgenMesh(shapes[n].poly, shapes[n].switches, shapes[n].scale, dir, "shape" + std::to_string(n), &error);
+    if (m.tetCount() == 0) {
+      std::fprintf(stderr, "render fuzzer: lattices only (%s)\n", error.c_str());
+      tetgenMeshes().clear();
+      break;
+    }
+    m.pointData = AttributeSet{}; // the input chooses the scalar
+    m.cellData = AttributeSet{};
+    tetgenMeshes().push_back(std::move(m));
+  }
+  std::system((std::string("rm -rf '") + dir + "'").c_str());
+  for (const Mesh& m : tetgenMeshes()) std::fprintf(stderr, "render fuzzer: a TetGen mesh of %zu tetrahedra\n", size_t(m.tetCount()));
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  FuzzedDataProvider in(data, size);
+  // The mesh: mostly a lattice, sometimes one of TetGen's.
+  const bool tetgen = !tetgenMeshes().empty() && in.ConsumeIntegralInRange<int>(0, 3) == 0;
+  MeshChoice choice = tetgen ? tetgenFromInput(in) : latticeFromInput(in);
+  Mesh& mesh = choice.mesh;
   if (mesh.tetCount() == 0) return 0;
   // Maybe some tetrahedra inverted (two vertices swapped: the same region, negative volume).
   if (in.ConsumeIntegralInRange<int>(0, 3) == 0) {
@@ -106,22 +224,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (size_t t = 0; t < mesh.tetCount(); ++t)
       if ((inverted >> (t % 64)) & 1) std::swap(mesh.tets[4 * t], mesh.tets[4 * t + 1]);
   }
-  // Maybe every point moved by up to 8% of the smallest step (no longer axis aligned; small
-  // enough that the tetrahedra still tile the lattice's domain, as the reference assumes).
-  if (jitter) {
-    double step = 1;
-    for (const auto* a : {&spec.xs, &spec.ys, &spec.zs})
-      for (size_t i = 1; i < a->size(); ++i) step = std::min(step, (*a)[i] - (*a)[i - 1]);
-    double* xyz = mesh.points.data<double>();
-    for (size_t c = 0; c < 3 * size_t(mesh.pointCount()); ++c) xyz[c] += 0.08 * step * (2 * in.ConsumeProbability<double>() - 1);
-  }
   // The scalar: per point (linear in each tetrahedron) or per cell (constant in each).
   const bool cells = in.ConsumeIntegralInRange<int>(0, 3) == 0;
   DataArray s;
   s.name = "s";
   s.type = ScalarType::Float64;
   std::vector<double> values(size_t(cells ? mesh.tetCount() : mesh.pointCount()));
-  for (double& v : values) v = in.ConsumeProbability<double>();
+  if (tetgen) values = waveField(in, mesh, cells); // too many points for a value each from the input
+  else
+    for (double& v : values) v = in.ConsumeProbability<double>();
   s.bytes.resize(values.size() * sizeof(double));
   std::memcpy(s.bytes.data(), values.data(), s.bytes.size());
   (cells ? mesh.cellData : mesh.pointData).arrays.push_back(s);
@@ -133,8 +244,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   tf.opacityX = nodes(in);
   for (size_t n = 0; n < tf.opacityX.size(); ++n) tf.opacity.push_back(in.ConsumeProbability<double>());
   double radius = 0;
-  const std::array<double, 3> centre{spec.xs.back() / 2, spec.ys.back() / 2, spec.zs.back() / 2};
-  for (double c : centre) radius += c * c;
+  std::array<double, 3> centre;
+  for (size_t k = 0; k < 3; ++k) {
+    centre[k] = (choice.planes[k].front() + choice.planes[k].back()) / 2;
+    radius += (choice.planes[k].back() - centre[k]) * (choice.planes[k].back() - centre[k]);
+  }
   radius = std::sqrt(radius);
   tf.unitDistance = radius * (0.02 + 2 * in.ConsumeProbability<double>());
   // The camera: anywhere from inside the mesh to well outside it, looking near its centre.
@@ -161,7 +275,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       cam.position[k] = cam.focalPoint[k] + (k == a ? sign * dist : 0);
       cam.viewUp[k] = k == (a + 1) % 3 ? 1 : 0;
     }
-    const std::vector<double>& planes = a == 0 ? spec.xs : a == 1 ? spec.ys : spec.zs;
+    const std::vector<double>& planes = choice.planes[size_t(a)];
     const double plane = planes[in.ConsumeIntegralInRange<size_t>(0, planes.size() - 1)];
     const double depth = sign * (cam.position[a] - plane);
     if (in.ConsumeBool() && depth > 0) cam.nearClip = depth;
@@ -232,10 +346,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (double x : v) std::fprintf(stderr, " %.17g", x);
       std::fprintf(stderr, " }\n");
     };
-    list("xs", spec.xs); list("ys", spec.ys); list("zs", spec.zs);
-    std::fprintf(stderr, "  %zu tets, holes %llx, flips %llx, jitter %d, %s scalars, far %d, pieces %u, threads %d, %s, "
-                 "depth %d, slabs %d\n", size_t(mesh.tetCount()), (unsigned long long)holes, (unsigned long long)flips,
-                 int(jitter), cells ? "cell" : "point", far, eo.pieces, ro.threads,
+    list("xs", choice.planes[0]); list("ys", choice.planes[1]); list("zs", choice.planes[2]);
+    std::fprintf(stderr, "  %s: %zu tets, %s scalars, far %d, pieces %u, threads %d, %s, depth %d, slabs %d\n",
+                 choice.what.c_str(), size_t(mesh.tetCount()), cells ? "cell" : "point", far, eo.pieces, ro.threads,
                  ro.integrator == Integrator::Sampled ? "sampled" : "exact", int(!ro.depthLimit.empty()), int(slabs));
     list("values", values);
     list("colorX", tf.colorX);
