@@ -1057,6 +1057,7 @@ gatun::Status EngineRender(const Subject& s, const Job& job, const gatun::Render
 {
   gatun::StreamOptions so;
   so.pointArrays = { s.Array };
+  so.vertexOrder = false; // as renderFile, which the mapper calls, opens it: the shape only
   gatun::TetStream stream;
   gatun::Status st = stream.open(bytes.data(), bytes.size(), so);
   if (st)
@@ -1347,6 +1348,7 @@ bool PrintEngineFrames(const Settings& set, const Subject& s)
   // copy of every tetrahedron (its positions and scalars), on one thread; best of 3.
   gatun::StreamOptions so;
   so.pointArrays = { s.Array };
+  so.vertexOrder = false; // what a frame decodes
   double decodeSeconds = 1e300, sum = 0;
   for (int k = 0; k < 3; ++k)
   {
