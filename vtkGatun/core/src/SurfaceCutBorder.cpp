@@ -26,9 +26,7 @@ void SurfaceCutBorder::close(uint32_t id) {
 
 void SurfaceCutBorder::touch(uint32_t a, uint32_t b, uint32_t opposite) {
   if (a > b) std::swap(a, b);
-  const auto& la = Lists.at(a);
-  const auto& lb = Lists.at(b);
-  const auto& l = la.size() <= lb.size() ? la : lb;
+  const auto l = Lists.at(Lists.count(a) <= Lists.count(b) ? a : b);
   Work += l.size();
   for (uint32_t id : l)
     if (Edges[id].v[0] == a && Edges[id].v[1] == b) {
@@ -54,8 +52,9 @@ void SurfaceCutBorder::candidates(uint32_t edge, std::vector<Candidate>& out) {
   out.clear();
   const OpenEdge& cur = Edges[edge];
   for (uint32_t end : cur.v) {
-    Work += Lists.at(end).size();
-    for (uint32_t id : Lists.at(end)) {
+    const auto l = Lists.at(end);
+    Work += l.size();
+    for (uint32_t id : l) {
       if (id == edge) continue;
       const OpenEdge& g = Edges[id];
       uint32_t w = g.v[0] == end ? g.v[1] : g.v[0];
@@ -82,7 +81,7 @@ void SurfaceCutBorder::attachSeed(const uint32_t v[3]) {
 }
 
 uint64_t SurfaceCutBorder::workingSetBytes() const {
-  return Edges.capacity() * sizeof(OpenEdge) + FreeSlots.capacity() * 4 + Lists.bytes(2 * OpenCount) + Queue.bytes();
+  return Edges.capacity() * sizeof(OpenEdge) + FreeSlots.capacity() * 4 + Lists.bytes() + Queue.bytes();
 }
 
 } // namespace gatun

@@ -5,12 +5,6 @@
 
 namespace gatun {
 
-// Estimated in O(1) (list heads plus the entries of open elements, with vector slack) so the
-// working set can be sampled often.
-uint64_t VertexLists::bytes(size_t entries) const {
-  return Lists.capacity() * sizeof(Lists[0]) + entries * sizeof(uint32_t) * 3 / 2;
-}
-
 namespace {
 
 inline void sort3(uint32_t& a, uint32_t& b, uint32_t& c) {
@@ -81,11 +75,12 @@ bool TetCutBorder::popOpenFace(uint32_t& id) {
 
 uint32_t TetCutBorder::findOpen(uint32_t a, uint32_t b, uint32_t c) {
   // Scan the shortest of the three vertex lists.
-  const std::vector<uint32_t>* l = &Lists.at(a);
-  if (Lists.at(b).size() < l->size()) l = &Lists.at(b);
-  if (Lists.at(c).size() < l->size()) l = &Lists.at(c);
-  Work += l->size();
-  for (uint32_t id : *l) {
+  uint32_t x = a;
+  if (Lists.count(b) < Lists.count(x)) x = b;
+  if (Lists.count(c) < Lists.count(x)) x = c;
+  const auto l = Lists.at(x);
+  Work += l.size();
+  for (uint32_t id : l) {
     const OpenFace& f = Faces[id];
     if (f.v[0] == a && f.v[1] == b && f.v[2] == c) return id;
   }
@@ -97,9 +92,7 @@ void TetCutBorder::faceCandidates(uint32_t face, std::vector<Candidate>& out) {
   const OpenFace& cur = Faces[face];
   const uint32_t edges[3][2] = {{cur.v[0], cur.v[1]}, {cur.v[1], cur.v[2]}, {cur.v[0], cur.v[2]}};
   for (const auto& e : edges) {
-    const auto& la = Lists.at(e[0]);
-    const auto& lb = Lists.at(e[1]);
-    const auto& l = la.size() <= lb.size() ? la : lb;
+    const auto l = Lists.at(Lists.count(e[0]) <= Lists.count(e[1]) ? e[0] : e[1]);
     Work += l.size();
     for (uint32_t id : l) {
       if (id == face) continue;
@@ -119,8 +112,9 @@ void TetCutBorder::vertexCandidates(uint32_t face, const std::vector<Candidate>&
   out.clear();
   const OpenFace& cur = Faces[face];
   for (uint32_t x : cur.v) {
-    Work += Lists.at(x).size();
-    for (uint32_t id : Lists.at(x)) {
+    const auto l = Lists.at(x);
+    Work += l.size();
+    for (uint32_t id : l) {
       if (id == face) continue;
       for (uint32_t w : Faces[id].v) {
         if (hasVertex(cur, w)) continue;
@@ -161,7 +155,7 @@ void TetCutBorder::attachSeed(const uint32_t v[4], uint32_t tet, FaceOutcome out
 }
 
 uint64_t TetCutBorder::workingSetBytes() const {
-  return Faces.capacity() * sizeof(OpenFace) + FreeSlots.capacity() * 4 + Lists.bytes(3 * OpenCount) + Queue.bytes();
+  return Faces.capacity() * sizeof(OpenFace) + FreeSlots.capacity() * 4 + Lists.bytes() + Queue.bytes();
 }
 
 } // namespace gatun
