@@ -88,23 +88,39 @@ uint32_t TetCutBorder::findOpen(uint32_t a, uint32_t b, uint32_t c) {
 }
 
 void TetCutBorder::faceCandidates(uint32_t face, std::vector<Candidate>& out) {
-  out.clear();
   const OpenFace& cur = Faces[face];
   const uint32_t edges[3][2] = {{cur.v[0], cur.v[1]}, {cur.v[1], cur.v[2]}, {cur.v[0], cur.v[2]}};
-  for (const auto& e : edges) {
-    const auto l = Lists.at(Lists.count(e[0]) <= Lists.count(e[1]) ? e[0] : e[1]);
-    Work += l.size();
-    for (uint32_t id : l) {
+  VertexLists::Range lists[3];
+  uint32_t others[3];
+  size_t bound = 0;
+  for (int k = 0; k < 3; ++k) {
+    // Scan the shorter list, of x; every face in it has x, so only the other end is tested.
+    const bool first = Lists.count(edges[k][0]) <= Lists.count(edges[k][1]);
+    lists[k] = Lists.at(first ? edges[k][0] : edges[k][1]);
+    others[k] = first ? edges[k][1] : edges[k][0];
+    bound += lists[k].size();
+  }
+  Work += bound;
+  // Collected in a plain array (at most one candidate per scanned face): find_if and push_back
+  // on the output vector were a third of this function's instructions.
+  if (Scratch.size() < bound) Scratch.resize(std::max(bound, 2 * Scratch.size()));
+  Candidate* c = Scratch.data();
+  size_t n = 0;
+  for (int k = 0; k < 3; ++k) {
+    const uint32_t y = others[k];
+    for (uint32_t id : lists[k]) {
       if (id == face) continue;
       const OpenFace& g = Faces[id];
-      if (!hasVertex(g, e[0]) || !hasVertex(g, e[1])) continue;
-      uint32_t w = thirdVertex(g, e[0], e[1]);
-      auto it = std::find_if(out.begin(), out.end(), [w](const Candidate& c) { return c.vertex == w; });
-      if (it == out.end()) out.push_back({w, 1});
-      else ++it->score;
+      if (!hasVertex(g, y)) continue;
+      const uint32_t w = thirdVertex(g, edges[k][0], edges[k][1]);
+      size_t i = 0;
+      while (i < n && c[i].vertex != w) ++i;
+      if (i == n) c[n++] = {w, 1};
+      else ++c[i].score;
     }
   }
-  sortByScore(out);
+  sortByScore(c, n);
+  out.assign(c, c + n);
 }
 
 void TetCutBorder::vertexCandidates(uint32_t face, const std::vector<Candidate>& faceCands,

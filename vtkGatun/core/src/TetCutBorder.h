@@ -29,8 +29,8 @@ struct Candidate {
 };
 
 /// Stable insertion sort by descending score: lists are short (a handful of candidates).
-inline void sortByScore(std::vector<Candidate>& c) {
-  for (size_t i = 1; i < c.size(); ++i) {
+inline void sortByScore(Candidate* c, size_t n) {
+  for (size_t i = 1; i < n; ++i) {
     Candidate x = c[i];
     size_t j = i;
     while (j > 0 && c[j - 1].score < x.score) {
@@ -40,6 +40,7 @@ inline void sortByScore(std::vector<Candidate>& c) {
     c[j] = x;
   }
 }
+inline void sortByScore(std::vector<Candidate>& c) { sortByScore(c.data(), c.size()); }
 
 /// Result of closing or opening the faces of a newly attached tetrahedron.
 struct FaceOutcome {
@@ -92,6 +93,7 @@ private:
   FaceOutcome touch(uint32_t a, uint32_t b, uint32_t c, uint32_t tet, uint32_t opposite);
 
   std::vector<OpenFace> Faces;
+  std::vector<Candidate> Scratch; // faceCandidates' working array
   std::vector<uint32_t> FreeSlots;
   VertexLists Lists;
   IdQueue Queue;
