@@ -53,8 +53,24 @@ unsigned permutationParity(const uint32_t from[4], const uint32_t to[4]) {
 }
 
 void sortByOriginal(const uint32_t v[4], const std::vector<uint32_t>& origOf, uint32_t s[4]) {
-  std::memcpy(s, v, 4 * sizeof(uint32_t));
-  std::sort(s, s + 4, [&](uint32_t x, uint32_t y) { return origOf[x] < origOf[y]; });
+  // Insertion sort with the keys looked up once: the same order as the std::sort this was (for
+  // four elements std::sort is exactly this stable insertion sort; ties only in corrupt input),
+  // without its calls and a key lookup per comparison.
+  uint32_t key[4];
+  for (int i = 0; i < 4; ++i) {
+    s[i] = v[i];
+    key[i] = origOf[v[i]];
+  }
+  for (int i = 1; i < 4; ++i) {
+    const uint32_t x = s[i], k = key[i];
+    int j = i;
+    for (; j > 0 && k < key[j - 1]; --j) {
+      s[j] = s[j - 1];
+      key[j] = key[j - 1];
+    }
+    s[j] = x;
+    key[j] = k;
+  }
 }
 
 uint32_t orderReference(const Stencil& s, const std::vector<uint32_t>& origOf, size_t d) {
