@@ -9,6 +9,7 @@
 #include "TetStreamImpl.h"
 
 #include <algorithm>
+#include <functional>
 #include <cstring>
 #include <sstream>
 
@@ -214,16 +215,25 @@ bool TetStream::Impl::newVertex(const Stencil& st, uint32_t& id) {
     }
     OrigOf.push_back(uint32_t(o));
   }
-  Geometry.decodeVertex(id, st, [](int) -> const double* { return nullptr; });
+  static const std::function<const double*(int)> noPositions = [](int) -> const double* { return nullptr; };
+  Geometry.decodeVertex(id, st, noPositions);
   if (!PointArrays.empty()) {
-    double pos[5][3];
-    bool have[5] = {false, false, false, false, false};
-    auto posFn = [&](int i) -> const double* {
-      if (!have[i]) {
-        position(i == 4 ? id : st.v[i], pos[i]);
-        have[i] = true;
+    // Positions of the stencil's vertices (0..3) and the new one (4), computed when first asked
+    // for. The lambda captures one pointer, so the std::function holds it in place: capturing
+    // each variable by reference cost a heap allocation per vertex.
+    struct Lazy {
+      const Impl* self;
+      const Stencil* st;
+      uint32_t id;
+      bool have[5];
+      double pos[5][3];
+    } lazy{this, &st, id, {false, false, false, false, false}, {}};
+    const std::function<const double*(int)> posFn = [&lazy](int i) -> const double* {
+      if (!lazy.have[i]) {
+        lazy.self->position(i == 4 ? lazy.id : lazy.st->v[i], lazy.pos[i]);
+        lazy.have[i] = true;
       }
-      return pos[i];
+      return lazy.pos[i];
     };
     for (auto& a : PointArrays) a.decodeVertex(id, st, posFn);
   }
