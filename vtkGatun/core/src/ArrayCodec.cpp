@@ -67,6 +67,23 @@ template <typename T> void deltaTransform(std::vector<uint8_t>& v, uint32_t comp
   }
 }
 
+/// deltaTransform(v, comps, true) without the key array: each value's key plus the key of the
+/// same component of the previous tuple, already restored in place (keys and values are in
+/// one-to-one correspondence, so reading the key back gives what was stored).
+template <typename T> void undoDeltaInPlace(std::vector<uint8_t>& v, uint32_t comps) {
+  using K = KeyTraits<T>;
+  using U = typename K::U;
+  const size_t n = v.size() / sizeof(T);
+  uint8_t* p = v.data();
+  for (size_t i = comps; i < n; ++i) {
+    T prev, cur;
+    std::memcpy(&prev, p + (i - comps) * sizeof(T), sizeof(T));
+    std::memcpy(&cur, p + i * sizeof(T), sizeof(T));
+    const T x = K::fromKey(U(K::toKey(cur) + K::toKey(prev)));
+    std::memcpy(p + i * sizeof(T), &x, sizeof(T));
+  }
+}
+
 template <typename T>
 void offerGeneric(Best& best, const std::vector<uint8_t>& storageOrder, uint32_t comps) {
   const size_t width = sizeof(T);
@@ -145,7 +162,7 @@ Status initGeneric(const SectionView& s, size_t expected, ScalarType type, uint3
   if (!st) return st;
   buf.resize(expected);
   unshuffleBytes(shuffled.data(), expected / width, width, buf.data());
-  if (delta) dispatchScalar(type, [&](auto v) { deltaTransform<decltype(v)>(buf, comps, true); return 0; });
+  if (delta) dispatchScalar(type, [&](auto v) { undoDeltaInPlace<decltype(v)>(buf, comps); return 0; });
   return Status::ok();
 }
 

@@ -13,7 +13,18 @@ void shuffleBytes(const uint8_t* in, size_t n, size_t w, uint8_t* out) {
     for (size_t b = 0; b < w; ++b) out[b * n + i] = in[i * w + b];
 }
 
+namespace {
+template <size_t W> void unshuffleFixed(const uint8_t* in, size_t n, uint8_t* out) {
+  for (size_t i = 0; i < n; ++i)
+    for (size_t b = 0; b < W; ++b) out[i * W + b] = in[b * n + i];
+}
+} // namespace
+
 void unshuffleBytes(const uint8_t* in, size_t n, size_t w, uint8_t* out) {
+  // The widths of float and double arrays with the width a constant: the inner loop unrolls
+  // (the generic loop was 14 instructions a byte, a visible part of opening a file).
+  if (w == 4) return unshuffleFixed<4>(in, n, out);
+  if (w == 8) return unshuffleFixed<8>(in, n, out);
   for (size_t i = 0; i < n; ++i)
     for (size_t b = 0; b < w; ++b) out[i * w + b] = in[b * n + i];
 }
