@@ -4,12 +4,6 @@
 
 namespace gatun {
 
-int ApexCoder::context(const std::vector<Candidate>& c) {
-  int n = int(std::min<size_t>(c.size(), 3));
-  int top = c.empty() ? 0 : int(std::min<uint32_t>(c[0].score, 3));
-  return n * 4 + top;
-}
-
 void ApexCoder::encodeIndex(RangeEncoder& rc, uint32_t id, uint32_t count) {
   int bits = count > 1 ? bitLength(count - 1) : 0;
   if (bits > 16) {

@@ -41,7 +41,12 @@ public:
   static uint32_t decodeIndex(RangeDecoder& rc, uint32_t count);
 
 private:
-  static int context(const std::vector<Candidate>& c);
+  /// Inline: it runs once per command, and the call cost as much as the work.
+  static int context(const std::vector<Candidate>& c) {
+    const int n = int(c.size() < 3 ? c.size() : 3);
+    const int top = c.empty() ? 0 : int(c[0].score < 3 ? c[0].score : 3);
+    return n * 4 + top;
+  }
   BitModel First[16][2];
   BitTree<2> Kind[16];
   BitModel Rank[4][8];
