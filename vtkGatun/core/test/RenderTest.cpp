@@ -1410,21 +1410,29 @@ TEST(RenderStream, OpaqueDepthAgainstTheReference) {
   }
 }
 
+// The crack tests' lattice, planes at 0, 0.3, 0.55 and 1 on every axis, with point scalar "s":
+// some cells split along the other diagonal, glued to their neighbours by zero-volume
+// tetrahedra, and the same without those (non-conforming: cracks in its boundary inside).
+bool crackLattices(Mesh& glued, Mesh& cracked) {
+  LatticeSpec spec;
+  spec.xs = spec.ys = spec.zs = {0, 0.3, 0.55, 1};
+  spec.flipSplit = [](int i, int j, int k) { return (i + 2 * j + k) % 3 == 0; };
+  LatticeInfo li;
+  glued = axisLattice(spec, &li);
+  addPointScalar(glued, "s", smoothField);
+  cracked = glued;
+  cracked.tets.resize(cracked.tets.size() - 4 * li.flatFillers);
+  return li.flatFillers > 0;
+}
+
 TEST(RenderStream, CracksInTheBoundary) {
   // Two faces of the boundary in one place: a ray leaves by one and re-enters by the other at
   // the same point, and which of the two crossings sorts first is rounding's. Cells split
   // along the other diagonal, without the zero-volume tetrahedra that glue their faces to the
   // neighbours' (a non-conforming mesh), have such cracks inside; so do the pieces of a file
   // cut through those tetrahedra, which the render fuzzer found (17 walkers dropped).
-  LatticeSpec spec;
-  spec.xs = spec.ys = spec.zs = {0, 0.3, 0.55, 1};
-  spec.flipSplit = [](int i, int j, int k) { return (i + 2 * j + k) % 3 == 0; };
-  LatticeInfo li;
-  Mesh glued = axisLattice(spec, &li);
-  ASSERT_GT(li.flatFillers, 0u);
-  addPointScalar(glued, "s", smoothField);
-  Mesh cracked = glued;
-  cracked.tets.resize(cracked.tets.size() - 4 * li.flatFillers);
+  Mesh glued, cracked;
+  ASSERT_TRUE(crackLattices(glued, cracked));
   const Camera views[] = {makeCamera({2.4, 1.1, -1.3}, {0.5, 0.5, 0.5}, {0, 0, 1}, false, 50, 40, 32),
                           makeCamera({0.47, 0.52, 3}, {0.47, 0.52, 0}, {0, 1, 0}, true, 0.6, 40, 32),
                           makeCamera({0.61, 0.43, 0.52}, {0.5, 0.5, 0.5}, {0.3, 1, 0.2}, false, 70, 40, 32)};
@@ -1451,14 +1459,8 @@ TEST(RenderStream, NearPlaneOnACrack) {
   // The near plane through a crack: both crossings there lie at t = 0 (the ray parameter counts
   // from the near plane), each rounded from depths of about 2.5, and which sorts first is
   // rounding's. A tolerance relative to t itself took them for two separate boundary crossings.
-  LatticeSpec spec;
-  spec.xs = spec.ys = spec.zs = {0, 0.3, 0.55, 1};
-  spec.flipSplit = [](int i, int j, int k) { return (i + 2 * j + k) % 3 == 0; };
-  LatticeInfo li;
-  Mesh cracked = axisLattice(spec, &li);
-  ASSERT_GT(li.flatFillers, 0u);
-  addPointScalar(cracked, "s", smoothField);
-  cracked.tets.resize(cracked.tets.size() - 4 * li.flatFillers);
+  Mesh glued, cracked;
+  ASSERT_TRUE(crackLattices(glued, cracked));
   const Case c = prepare("lattice with cracks, near plane on one", cracked);
   for (double plane : {0.55, 0.3}) {
     const double depth = 3 - plane;
