@@ -207,7 +207,8 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     tetgenMeshes().push_back(std::move(m));
   }
   std::system((std::string("rm -rf '") + dir + "'").c_str());
-  for (const Mesh& m : tetgenMeshes()) std::fprintf(stderr, "render fuzzer: a TetGen mesh of %zu tetrahedra\n", size_t(m.tetCount()));
+  for (const Mesh& m : tetgenMeshes())
+    std::fprintf(stderr, "render fuzzer: a TetGen mesh of %zu tetrahedra\n", size_t(m.tetCount()));
   return 0;
 }
 
