@@ -6,7 +6,7 @@
 // installed), maybe with inverted tetrahedra, maybe at an offset of 1e6 or 1e9, the point or
 // cell scalar, transfer functions whose opacity nodes are not colour nodes, the camera
 // (parallel or perspective, anywhere: outside, inside, near plane cutting the mesh or lying on
-// one of the lattice's planes, along an axis or not), maybe an
+// one of its planes, a lattice's or the bounding box's, along an axis or not), maybe an
 // opaque depth per pixel, maybe the sampled integrator, maybe a file of several pieces, and
 // maybe a walker budget that renders the image in slabs of rows. The engine must stream the
 // file to an image within 1/255 of the reference's envelope (which holds both answers at a
@@ -131,26 +131,32 @@ MeshChoice latticeFromInput(FuzzedDataProvider& in) {
 
 /// TetGen's meshes of two non-convex shapes, made once (LLVMFuzzerInitialize): the L-shaped slab
 /// with holes and the box with a cavity of the render tests (several segments per ray,
-/// re-entry; tetrahedra of every shape, not a lattice's). Empty without tetgen.
-std::vector<Mesh>& tetgenMeshes() {
-  static std::vector<Mesh> meshes;
+/// re-entry; tetrahedra of every shape, not a lattice's), each with its bounding box's planes.
+/// Empty without tetgen.
+std::vector<MeshChoice>& tetgenMeshes() {
+  static std::vector<MeshChoice> meshes;
   return meshes;
 }
 
+/// One of TetGen's meshes, with its planes, as made at start.
 MeshChoice tetgenFromInput(FuzzedDataProvider& in) {
-  const std::vector<Mesh>& all = tetgenMeshes();
-  const size_t which = in.ConsumeIntegralInRange<size_t>(0, all.size() - 1);
-  MeshChoice c;
-  c.mesh = all[which];
+  const std::vector<MeshChoice>& all = tetgenMeshes();
+  return all[in.ConsumeIntegralInRange<size_t>(0, all.size() - 1)];
+}
+
+/// Mesh m with its bounding box's planes, named `what`.
+MeshChoice withBoxPlanes(Mesh m, const std::string& what) {
   double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-  const double* xyz = c.mesh.points.data<double>();
-  for (size_t p = 0; p < size_t(c.mesh.pointCount()); ++p)
+  const double* xyz = m.points.data<double>();
+  for (size_t p = 0; p < size_t(m.pointCount()); ++p)
     for (int k = 0; k < 3; ++k) {
       lo[k] = std::min(lo[k], xyz[3 * p + size_t(k)]);
       hi[k] = std::max(hi[k], xyz[3 * p + size_t(k)]);
     }
+  MeshChoice c;
   for (int k = 0; k < 3; ++k) c.planes[size_t(k)] = {lo[k], hi[k]};
-  c.what = "tetgen mesh " + std::to_string(which);
+  c.mesh = std::move(m);
+  c.what = what;
   return c;
 }
 
@@ -204,11 +210,11 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     }
     m.pointData = AttributeSet{}; // the input chooses the scalar
     m.cellData = AttributeSet{};
-    tetgenMeshes().push_back(std::move(m));
+    tetgenMeshes().push_back(withBoxPlanes(std::move(m), "tetgen mesh " + std::to_string(n)));
   }
   std::system((std::string("rm -rf '") + dir + "'").c_str());
-  for (const Mesh& m : tetgenMeshes())
-    std::fprintf(stderr, "render fuzzer: a TetGen mesh of %zu tetrahedra\n", size_t(m.tetCount()));
+  for (const MeshChoice& c : tetgenMeshes())
+    std::fprintf(stderr, "render fuzzer: a TetGen mesh of %zu tetrahedra\n", size_t(c.mesh.tetCount()));
   return 0;
 }
 
