@@ -112,8 +112,8 @@ private:
 /// Integrates pieces sorted front to back (as ReferenceScene::pieces returns them).
 RefRgba integratePieces(const TransferFunction& tf, const std::vector<RefPiece>& pieces);
 /// The sampled model (Integrator::Sampled, the paper's) over the same pieces: a sample at the
-/// middle (k + 1/2) step of every step of the ray parameter in some piece [t0, t1), alpha 1 - exp(-tau(s) step),
-/// composited front to back in long double. Its own oracle, not an approximation of the exact
+/// middle (k + 1/2) step of every step of the ray parameter in some piece [t0, t1), alpha
+/// 1 - exp(-tau(s) step), composited front to back in long double. Its own oracle, not an approximation of the exact
 /// one: it checks that every sample is taken once, from the right tetrahedron.
 RefRgba samplePieces(const TransferFunction& tf, const std::vector<RefPiece>& pieces, double step);
 /// One piece of length L, scalar linear from s0 (front) to s1 (back).

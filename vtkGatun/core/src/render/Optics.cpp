@@ -173,7 +173,8 @@ Rgba integrateSampled(const TransferFunction& tf, double s0, double s1, double t
   // near plane, where segments it clips start and segments just behind it end, at rounding's
   // length (a sample there was taken or not by an ulp: the render fuzzer, 1.25 levels). A
   // sample then also stands for its step's middle. The first is the first at or after t0,
-  // whatever the division rounded to, so adjacent pieces share no sample and lose none.
+  // whatever the division rounded to, so adjacent pieces share no sample and lose none. The
+  // tests' oracle (samplePieces) repeats these three lines on purpose: it reads no engine code.
   double k = std::ceil(t0 / step - 0.5);
   if ((k + 0.5) * step < t0) ++k;
   else if ((k - 0.5) * step >= t0) --k;

@@ -74,8 +74,9 @@ Rgba integrateExact(const TransferFunction& tf, double s0, double s1, double L);
 /// The same for L > 0 and s0, s1 in different intervals k0, k1: split at the nodes between.
 Rgba integrateAcrossNodes(const LinearTransferFunction& tf, double s0, double s1, double L, int k0, int k1);
 
-/// Unit-distance sampling: samples at ray parameters (k + 1/2) step inside [t0, t1), scalar linear from
-/// s0 at t0 to s1 at t1; each sample has opacity 1 - exp(-tau step) and colour rgb x that.
+/// Unit-distance sampling: samples at ray parameters (k + 1/2) step inside [t0, t1), scalar
+/// linear from s0 at t0 to s1 at t1; each sample has opacity 1 - exp(-tau step) and colour rgb x
+/// that.
 Rgba integrateSampled(const TransferFunction& tf, double s0, double s1, double t0, double t1, double step);
 
 // ---- inline: what every piece runs ----------------------------------------------------------
