@@ -46,8 +46,8 @@ struct Best {
 };
 
 /// Replaces each value by its key difference to the same component of the previous tuple
-/// (a smooth field in a structured order turns into small numbers), or undoes that.
-template <typename T> void deltaTransform(std::vector<uint8_t>& v, uint32_t comps, bool inverse) {
+/// (a smooth field in a structured order turns into small numbers); undoDeltaInPlace undoes it.
+template <typename T> void deltaTransform(std::vector<uint8_t>& v, uint32_t comps) {
   using K = KeyTraits<T>;
   using U = typename K::U;
   const size_t n = v.size() / sizeof(T);
@@ -57,17 +57,14 @@ template <typename T> void deltaTransform(std::vector<uint8_t>& v, uint32_t comp
     std::memcpy(&x, &v[i * sizeof(T)], sizeof(T));
     keys[i] = K::toKey(x);
   }
-  if (!inverse)
-    for (size_t i = n; i-- > comps;) keys[i] = U(keys[i] - keys[i - comps]);
-  else
-    for (size_t i = comps; i < n; ++i) keys[i] = U(keys[i] + keys[i - comps]);
+  for (size_t i = n; i-- > comps;) keys[i] = U(keys[i] - keys[i - comps]);
   for (size_t i = 0; i < n; ++i) {
     T x = K::fromKey(keys[i]);
     std::memcpy(&v[i * sizeof(T)], &x, sizeof(T));
   }
 }
 
-/// deltaTransform(v, comps, true) without the key array: each value's key plus the key of the
+/// The inverse of deltaTransform, without a key array: each value's key plus the key of the
 /// same component of the previous tuple, already restored in place (keys and values are in
 /// one-to-one correspondence, so reading the key back gives what was stored).
 template <typename T> void undoDeltaInPlace(std::vector<uint8_t>& v, uint32_t comps) {
@@ -90,7 +87,7 @@ void offerGeneric(Best& best, const std::vector<uint8_t>& storageOrder, uint32_t
   std::vector<uint8_t> shuffled(storageOrder.size());
   shuffleBytes(storageOrder.data(), storageOrder.size() / width, width, shuffled.data());
   std::vector<uint8_t> delta = storageOrder;
-  deltaTransform<T>(delta, comps, false);
+  deltaTransform<T>(delta, comps);
   std::vector<uint8_t> shuffledDelta(delta.size());
   shuffleBytes(delta.data(), delta.size() / width, width, shuffledDelta.data());
   const std::pair<Method, const std::vector<uint8_t>*> tries[] = {
