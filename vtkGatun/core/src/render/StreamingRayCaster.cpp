@@ -520,8 +520,9 @@ Status StreamingRayCaster::runSlab(int row0, int row1, Projection& projection, i
   if (nbands > 1) Touched = std::vector<std::atomic<uint64_t>>(size_t(Cur->info().tets / 64 + 1));
   const LinearTransferFunction linear(Tf);
   LiveTally tally{size_t(nbands)};
+  const double minLimit = Limit.empty() ? 0.0 : double(*std::min_element(Limit.begin(), Limit.end()));
   const CastContext ctx{View, Tf, linear, Opt, Scalar.cellData,
-                        Opt.sampleDistance > 0 ? Opt.sampleDistance : Tf.unitDistance / 4, Limit,
+                        Opt.sampleDistance > 0 ? Opt.sampleDistance : Tf.unitDistance / 4, Limit, minLimit,
                         Cur->boundaryFaces(), Touched.empty() ? nullptr : Touched.data(), nbands > 1 ? &tally : nullptr};
   std::vector<std::unique_ptr<TileCaster>> bands;
   for (int b = 0; b < nbands; ++b) {

@@ -571,7 +571,8 @@ Rgba TileCaster::integrate(double s0, double s1, double t0, double t1) const {
 /// colour is kept in float between pieces: its rounding, ~1e-7 per piece, stays far below an
 /// 8-bit level (the pieces themselves are integrated in double).
 void TileCaster::deliver(uint32_t r, int dir, double s0, double s1, double t0, double t1) {
-  const double a = std::max(t0, 0.0), b = std::min(t1, double(X.limit[imagePixel(Rays[r])]));
+  const double a = std::max(t0, 0.0);
+  const double b = t1 <= X.minLimit ? t1 : std::min(t1, double(X.limit[imagePixel(Rays[r])]));
   if (!(b > a)) return;
   Rgba piece;
   if (a == t0 && b == t1) {

@@ -161,6 +161,8 @@ struct CastContext {
   bool cellData;
   double step;                   // sampling step (Integrator::Sampled)
   const std::vector<float>& limit; // per pixel: ray length (far plane or opaque depth)
+  /// The least of them: a piece ending before it needs no look at its pixel's (a cache miss).
+  double minLimit;
   const std::vector<uint32_t>& boundary; // boundary faces, three vertex ids each
   /// With several bands: one bit per tetrahedron of the stream, set by whichever band walks a
   /// ray through it, so "touched" counts each tetrahedron once (null with one band).
