@@ -621,9 +621,38 @@ void TileCaster::addWalker(const SubRay& r) {
   Ends.push_back(WalkerEnd{r.t, kNone}); // where it starts: its first step moves r.t on
 }
 
+/// Two walkers of one pixel among those the tetrahedron took are the two ends of one run (a
+/// line crosses a tetrahedron once), coming from opposite sides: they meet here. Walkers all
+/// going one way (most tetrahedra) cannot meet, and their pixels are not looked up.
+void TileCaster::meetTaken(uint32_t tid, const tet::TetEdges& e) {
+  const std::vector<uint32_t>& taken = Taken;
+  bool forward = false, backward = false;
+  for (uint32_t r : taken) (Rays[r].dir() > 0 ? forward : backward) = true;
+  if (!forward || !backward) return;
+  ++Stamp;
+  for (size_t n = 0; n < taken.size(); ++n) {
+    const uint32_t r = taken[n];
+    if (Rays[r].done()) continue;
+    PixelTaken& p = Taker[bandPixel(Rays[r])];
+    if (p.stamp == Stamp) {
+      const uint32_t o = taken[p.ray]; // (the slot in `taken`, for its entry face)
+      if (!Rays[o].done() && Rays[o].dir() != Rays[r].dir()) {
+        const int rf = TakenFace[n], of = TakenFace[p.ray];
+        Rays[r].dir() > 0 ? meet(r, o, tid, e, rf, of) : meet(o, r, tid, e, of, rf);
+        continue;
+      }
+    }
+    p.stamp = Stamp;
+    p.ray = uint32_t(n);
+  }
+}
+
 void TileCaster::process(uint32_t tid) {
   LiveTet& t = Tets[tid];
-  ++Stamp;
+  // Its shape was written when it was admitted, maybe long ago: fetched while the lists are walked.
+  const char* shape = reinterpret_cast<const char*>(&Shapes[tid]);
+  for (size_t b = 0; b < sizeof(TetShape); b += 64) __builtin_prefetch(shape + b);
+  __builtin_prefetch(shape + sizeof(TetShape) - 1); // (records straddle lines)
   std::vector<uint32_t>& taken = Taken; // reused: a few rays per tetrahedron
   taken.clear();
   TakenFace.clear();
@@ -642,23 +671,7 @@ void TileCaster::process(uint32_t tid) {
   if (X.touched) X.touched[index >> 6].fetch_or(uint64_t(1) << (index & 63), std::memory_order_relaxed);
   else ++C.tetsTouched;
   const tet::TetEdges e(X.view, Shapes[tid].v, Shapes[tid].c);
-  // Two walkers of one pixel in one tetrahedron are the two ends of one run (a line crosses a
-  // tetrahedron once), coming from opposite sides: they meet here.
-  for (size_t n = 0; n < taken.size(); ++n) {
-    const uint32_t r = taken[n];
-    if (Rays[r].done()) continue;
-    PixelTaken& p = Taker[bandPixel(Rays[r])];
-    if (p.stamp == Stamp) {
-      const uint32_t o = taken[p.ray]; // (the slot in `taken`, for its entry face)
-      if (!Rays[o].done() && Rays[o].dir() != Rays[r].dir()) {
-        const int rf = TakenFace[n], of = TakenFace[p.ray];
-        Rays[r].dir() > 0 ? meet(r, o, tid, e, rf, of) : meet(o, r, tid, e, of, rf);
-        continue;
-      }
-    }
-    p.stamp = Stamp;
-    p.ray = uint32_t(n);
-  }
+  meetTaken(tid, e);
   for (size_t n = 0; n < taken.size(); ++n)
     if (!Rays[taken[n]].done()) advance(taken[n], tid, e, 1u << TakenFace[n]);
   // Draining: continue through resident tetrahedra. Inconsistent sides in a degenerate

@@ -199,6 +199,7 @@ private:
   bool ready(const LiveTet& t) const;
   void wait(uint32_t tet);
   void process(uint32_t tet);
+  void meetTaken(uint32_t tet, const tet::TetEdges& e);
   void finishSide(uint32_t face, uint32_t tet);
   void drainQueue();
   void forceRemaining();
@@ -270,7 +271,7 @@ private:
   std::vector<std::pair<uint32_t, uint32_t>> Walk; // (ray, resident tet) when draining
   std::vector<uint32_t> Taken;
   std::vector<uint8_t> TakenFace;      // per taken walker: the face it entered by
-  uint32_t Stamp = 0;     // processing round, for Taker
+  uint32_t Stamp = 0;     // meeting round (meetTaken), for Taker
   uint8_t SpawnFaces = 0; // admit(): faces whose other side was transparent
   uint64_t LiveTetCount = 0, LiveFaceCount = 0, RaysInFlight = 0, Dropped = 0, Consumed = 0, Spawned = 0;
   bool FirstDone = false;
