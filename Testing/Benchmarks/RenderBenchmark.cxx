@@ -1384,7 +1384,7 @@ bool PrintEngineFrames(const Settings& set, const Subject& s)
     const double wall = Since(t0), cpu = ProcessCpuSeconds() - cpu0;
     std::cout << "  frame " << f + 1 << ": " << Fmt(wall, 3) << " s, CPU " << Fmt(cpu, 3)
               << " s (" << Fmt(cpu / wall, 2) << " cores busy), " << c.pieces
-              << " pieces, " << c.tetsTouched << " tetrahedra touched\n";
+              << " pieces, " << c.segments << " segments, " << c.tetsTouched << " tetrahedra touched\n";
   }
   return true;
 }

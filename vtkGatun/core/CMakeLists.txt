@@ -51,6 +51,10 @@ target_compile_features(gatun_core PUBLIC cxx_std_17)
 # Predictions are computed in floating point on both sides of the codec; a fused multiply-add in
 # one build and not another would change a prediction and so the decoded bits. Forbid contraction.
 target_compile_options(gatun_core PRIVATE -ffp-contract=off -Wall -Wextra)
+# The core is position-independent (it goes into the VTK module's shared library), and there
+# every call between its own functions would otherwise go through the PLT and never be inlined,
+# since a shared library's symbols could be interposed. Nothing interposes them.
+target_compile_options(gatun_core PRIVATE -fno-semantic-interposition)
 
 if(GATUN_BUILD_TESTING)
   add_subdirectory(test)
