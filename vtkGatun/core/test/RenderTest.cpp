@@ -1455,6 +1455,28 @@ TEST(RenderStream, CracksInTheBoundary) {
   }
 }
 
+TEST(RenderStream, RaysThroughLinesWhereCracksMeet) {
+  // Where the lattice's cracked planes x = 0.3 and y = 0.55 meet (for z in [0.3, 0.55] all four
+  // faces there are cracks), four cells share a line, and a ray through it would leave one
+  // cell, enter the opposite one and graze the other two at one point: up to six boundary
+  // crossings in one place, more than the crack rule pairs. The middle column of an odd-width
+  // image, seen along a diagonal of the xy plane with z up, aims at the line at every row
+  // (parallel and perspective); the pixel centres' jitter (ViewFrame) makes each ray pass it
+  // at about 1e-6 of a pixel, where the four crossings are ordinary ones, 1e-8 apart. (With
+  // the jitter set to 0 the two parallel views along (1, 1) and (1, 2) fail: up to 14 levels.)
+  Mesh glued, cracked;
+  ASSERT_TRUE(crackLattices(glued, cracked));
+  const Case c = prepare("lattice with cracks, rays through their lines", cracked);
+  const std::array<double, 3> line = {0.3, 0.55, 0.5};
+  for (const std::array<double, 2>& d : {std::array<double, 2>{1, 1}, {1, 2}, {-2, 1}}) {
+    const double n = std::hypot(d[0], d[1]);
+    const std::array<double, 3> eye = {line[0] - 3 * d[0] / n, line[1] - 3 * d[1] / n, line[2]};
+    const std::string dir = "(" + std::to_string(int(d[0])) + ", " + std::to_string(int(d[1])) + ", 0)";
+    checkView(c, "parallel along " + dir, makeCamera(eye, line, {0, 0, 1}, true, 0.7, 41, 32), kTf);
+    checkView(c, "perspective along " + dir, makeCamera(eye, line, {0, 0, 1}, false, 40, 41, 32), kTf);
+  }
+}
+
 TEST(RenderStream, NearPlaneOnACrack) {
   // The near plane through a crack: both crossings there lie at t = 0 (the ray parameter counts
   // from the near plane), each rounded from depths of about 2.5, and which sorts first is
