@@ -32,6 +32,7 @@ uint32_t TetCutBorder::newFace(const uint32_t v[3], uint32_t creator, uint32_t o
     id = uint32_t(Faces.size());
     Faces.emplace_back();
   }
+  ScannedFace = kNoTet;
   OpenFace& f = Faces[id];
   f.v[0] = v[0];
   f.v[1] = v[1];
@@ -56,6 +57,7 @@ void TetCutBorder::addBoundaryFace(const uint32_t v[3], uint32_t boundaryIndex) 
 void TetCutBorder::release(uint32_t id) { FreeSlots.push_back(id); }
 
 void TetCutBorder::close(uint32_t id) {
+  ScannedFace = kNoTet;
   OpenFace& f = Faces[id];
   f.open = false;
   for (uint32_t w : f.v) Lists.remove(w, id);
@@ -103,8 +105,12 @@ void TetCutBorder::faceCandidates(uint32_t face, std::vector<Candidate>& out) {
   Work += bound;
   // Collected in a plain array (at most one candidate per scanned face): find_if and push_back
   // on the output vector were a third of this function's instructions.
-  if (Scratch.size() < bound) Scratch.resize(std::max(bound, 2 * Scratch.size()));
+  if (Scratch.size() < bound) {
+    Scratch.resize(std::max(bound, 2 * Scratch.size()));
+    ScratchFaces.resize(Scratch.size());
+  }
   Candidate* c = Scratch.data();
+  std::array<uint32_t, 3>* found = ScratchFaces.data();
   size_t n = 0;
   for (int k = 0; k < 3; ++k) {
     const uint32_t y = others[k];
@@ -115,12 +121,31 @@ void TetCutBorder::faceCandidates(uint32_t face, std::vector<Candidate>& out) {
       const uint32_t w = thirdVertex(g, edges[k][0], edges[k][1]);
       size_t i = 0;
       while (i < n && c[i].vertex != w) ++i;
-      if (i == n) c[n++] = {w, 1};
-      else ++c[i].score;
+      if (i == n) {
+        c[n] = {w, 1};
+        found[n++] = {kNoTet, kNoTet, kNoTet};
+      } else {
+        ++c[i].score;
+      }
+      found[i][k] = found[i][k] == kNoTet ? id : kSeveral;
     }
   }
-  sortByScore(c, n);
+  ScannedFace = face;
+  ScannedCount = n;
   out.assign(c, c + n);
+  sortByScore(out);
+}
+
+void TetCutBorder::knownFaces(uint32_t face, uint32_t apex, uint32_t found[3]) const {
+  // faceCandidates' edges are {v0,v1}, {v1,v2}, {v0,v2}; attach's faces are opposite v0, v1, v2.
+  static constexpr int kEdgeOpposite[3] = {1, 2, 0};
+  for (int k = 0; k < 3; ++k) found[k] = ScannedFace == face ? kNoTet : kSeveral;
+  if (ScannedFace != face) return;
+  for (size_t i = 0; i < ScannedCount; ++i)
+    if (Scratch[i].vertex == apex) {
+      for (int k = 0; k < 3; ++k) found[k] = ScratchFaces[i][kEdgeOpposite[k]];
+      return;
+    }
 }
 
 void TetCutBorder::vertexCandidates(uint32_t face, const std::vector<Candidate>& faceCands,
@@ -153,11 +178,30 @@ FaceOutcome TetCutBorder::touch(uint32_t a, uint32_t b, uint32_t c, uint32_t tet
   return {false, false, kNoTet, newFace(v, tet, opposite, false)};
 }
 
+FaceOutcome TetCutBorder::touchKnown(uint32_t a, uint32_t b, uint32_t c, uint32_t tet, uint32_t opposite,
+                                     uint32_t found) {
+  if (found == kSeveral) return touch(a, b, c, tet, opposite);
+  // Charged as findOpen would be, so the work budget trips exactly where it did.
+  Work += std::min({Lists.count(a), Lists.count(b), Lists.count(c)});
+  if (found != kNoTet) {
+    FaceOutcome o{true, Faces[found].boundary, Faces[found].creator, found};
+    close(found);
+    return o;
+  }
+  uint32_t v[3] = {a, b, c};
+  sort3(v[0], v[1], v[2]);
+  return {false, false, kNoTet, newFace(v, tet, opposite, false)};
+}
+
 void TetCutBorder::attach(uint32_t face, uint32_t apex, uint32_t tet, FaceOutcome outcome[3]) {
   const uint32_t a = Faces[face].v[0], b = Faces[face].v[1], c = Faces[face].v[2];
-  outcome[0] = touch(apex, b, c, tet, a);
-  outcome[1] = touch(a, apex, c, tet, b);
-  outcome[2] = touch(a, b, apex, tet, c);
+  // Looked up before the first touch changes the border: each touch closes or opens only its
+  // own face, so the other two faces' ids stay valid.
+  uint32_t found[3];
+  knownFaces(face, apex, found);
+  outcome[0] = touchKnown(apex, b, c, tet, a, found[0]);
+  outcome[1] = touchKnown(a, apex, c, tet, b, found[1]);
+  outcome[2] = touchKnown(a, b, apex, tet, c, found[2]);
   close(face);
 }
 

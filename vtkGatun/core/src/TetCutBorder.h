@@ -4,6 +4,7 @@
 #pragma once
 #include "SmallList.h"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -73,6 +74,8 @@ public:
 
   /// Attach tetrahedron `tet` = current face + apex; closes the current face. outcome[k] is for
   /// the face opposite the face's vertex k (k = 0..2), i.e. faces {apex, two face vertices}.
+  /// Right after faceCandidates(face) it needs no search: the scan found every open face across
+  /// the current face's edges.
   void attach(uint32_t face, uint32_t apex, uint32_t tet, FaceOutcome outcome[3]);
   /// A face with no tetrahedron behind it (only in non-manifold input): close it.
   void closeTerminal(uint32_t face);
@@ -91,9 +94,17 @@ private:
   void close(uint32_t id);
   void release(uint32_t id);
   FaceOutcome touch(uint32_t a, uint32_t b, uint32_t c, uint32_t tet, uint32_t opposite);
+  FaceOutcome touchKnown(uint32_t a, uint32_t b, uint32_t c, uint32_t tet, uint32_t opposite, uint32_t found);
+  void knownFaces(uint32_t face, uint32_t apex, uint32_t found[3]) const;
 
   std::vector<OpenFace> Faces;
-  std::vector<Candidate> Scratch; // faceCandidates' working array
+  std::vector<Candidate> Scratch; // faceCandidates' working array, in discovery order
+  /// Per Scratch entry and edge of the scanned face: the open face {edge, candidate}, kNoTet
+  /// (none) or kSeveral (only corrupt input has duplicate faces: then findOpen decides).
+  std::vector<std::array<uint32_t, 3>> ScratchFaces;
+  static constexpr uint32_t kSeveral = 0xFFFFFFFEu;
+  uint32_t ScannedFace = kNoTet; // the face ScratchFaces describe, until the border changes
+  size_t ScannedCount = 0;
   std::vector<uint32_t> FreeSlots;
   VertexLists Lists;
   IdQueue Queue;
