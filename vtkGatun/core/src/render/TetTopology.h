@@ -88,13 +88,39 @@ struct TetEdges {
   /// Where the ray with sides sd crosses face k (a, b, c): the weights of a, b and c,
   /// side(b, c) : side(c, a) : side(a, b) (CameraSpace.h), with one division, not three.
   static void faceWeights(int k, const double sd[6], double w[3]) {
-    const double sab = kFaceSign[k][0] * sd[kFaceEdge[k][0]];
-    const double sbc = kFaceSign[k][1] * sd[kFaceEdge[k][1]];
-    const double sca = kFaceSign[k][2] * sd[kFaceEdge[k][2]];
-    const double inv = 1.0 / (sab + sbc + sca);
-    w[0] = sbc * inv;
-    w[1] = sca * inv;
-    w[2] = sab * inv;
+    double s[3];
+    const double inv = 1.0 / faceSides(k, sd, s);
+    weigh(s, inv, w);
+  }
+  /// faceWeights() of faces k and m, with one division instruction for both: a walker's step
+  /// needs the weights where it enters and where it leaves, and the division is the longest
+  /// link of the step's chain. Each lane divides as the scalar division does: the same bits.
+  static void faceWeights(int k, int m, const double sd[6], double wk[3], double wm[3]) {
+    double sk[3], sm[3];
+    const double sumK = faceSides(k, sd, sk), sumM = faceSides(m, sd, sm);
+#if defined(__SSE2__)
+    alignas(16) double inv[2];
+    _mm_store_pd(inv, _mm_div_pd(_mm_set1_pd(1.0), _mm_set_pd(sumM, sumK)));
+    weigh(sk, inv[0], wk);
+    weigh(sm, inv[1], wm);
+#else
+    weigh(sk, 1.0 / sumK, wk);
+    weigh(sm, 1.0 / sumM, wm);
+#endif
+  }
+
+private:
+  /// Face k's sides side(a, b), side(b, c), side(c, a), and their sum.
+  static double faceSides(int k, const double sd[6], double s[3]) {
+    s[0] = kFaceSign[k][0] * sd[kFaceEdge[k][0]];
+    s[1] = kFaceSign[k][1] * sd[kFaceEdge[k][1]];
+    s[2] = kFaceSign[k][2] * sd[kFaceEdge[k][2]];
+    return s[0] + s[1] + s[2];
+  }
+  static void weigh(const double s[3], double inv, double w[3]) {
+    w[0] = s[1] * inv;
+    w[1] = s[2] * inv;
+    w[2] = s[0] * inv;
   }
 };
 

@@ -452,14 +452,16 @@ void TileCaster::endAttached(uint32_t fid) {
 }
 
 bool TileCaster::exitFace(const TetShape& g, const tet::TetEdges& e, double x, double y, unsigned entry, int dir,
-                          int& best, double bw[3], double sd[6]) const {
+                          int& best, double bw[3], double sd[6], double* entryW) const {
   const unsigned crossed = tet::kCrossing.mask[e.sides(x, y, sd)] & ~entry;
   if (crossed != 0 && (crossed & (crossed - 1)) == 0) {
     // With consistent sides the line crosses two faces: the one it came through and this one.
     best = __builtin_ctz(crossed);
-    tet::TetEdges::faceWeights(best, sd, bw);
+    if (entryW) tet::TetEdges::faceWeights(best, __builtin_ctz(entry), sd, bw, entryW);
+    else tet::TetEdges::faceWeights(best, sd, bw);
     return true;
   }
+  if (entryW) tet::TetEdges::faceWeights(__builtin_ctz(entry), sd, entryW);
   // Otherwise (inconsistent sides, in a degenerate configuration) the nearest crossed face in
   // the walking direction (depth grows with the ray parameter).
   best = -1;
@@ -481,15 +483,42 @@ bool TileCaster::exitFace(const TetShape& g, const tet::TetEdges& e, double x, d
 /// Walker r through tetrahedron tid, which it entered by face ctz(entry) (a one-bit mask): to
 /// the face it leaves by, its piece delivered.
 void TileCaster::advance(uint32_t r, uint32_t tid, const tet::TetEdges& e, unsigned entry) {
-  SubRay& ray = Rays[r];
+  Step step;
+  if (!stepThrough(r, Shapes[tid], e, entry, step)) return;
+  deliver(step);
+  leave(step, tid);
+}
+
+/// The walkers the tetrahedron being processed took (Taken), through it. The same as advance()
+/// on each in turn, in stages over all of them: every stage's work for one walker is
+/// independent of the next one's, and a walker's step done whole is one long chain of
+/// dependent operations (the geometry, the integration's branches, compositing) that the core
+/// could not overlap with the next walker's. The faces' lists come out in the same order.
+void TileCaster::advanceTaken(uint32_t tid, const tet::TetEdges& e) {
   const TetShape& g = Shapes[tid];
+  Steps.clear();
+  for (size_t n = 0; n < Taken.size(); ++n) {
+    const uint32_t r = Taken[n];
+    if (Rays[r].done()) continue;
+    Steps.emplace_back();
+    if (!stepThrough(r, g, e, 1u << TakenFace[n], Steps.back())) Steps.pop_back();
+  }
+  for (const Step& step : Steps) deliver(step);
+  for (const Step& step : Steps) leave(step, tid);
+}
+
+/// The geometry of walker r's step through g, entered by face ctz(entry): the face it leaves
+/// by and its piece, front to back; the walker moves to where it leaves. False when it has
+/// nowhere to go (dropped).
+bool TileCaster::stepThrough(uint32_t r, const TetShape& g, const tet::TetEdges& e, unsigned entry, Step& step) {
+  SubRay& ray = Rays[r];
   const int dir = ray.dir();
   int k;
-  double w[3], sd[6];
-  if (!exitFace(g, e, X.view.X(ray.i()), X.view.Y(ray.j()), entry, dir, k, w, sd)) {
+  double w[3], sd[6], we[3];
+  if (!exitFace(g, e, X.view.X(ray.i()), X.view.Y(ray.j()), entry, dir, k, w, sd, X.cellData ? nullptr : we)) {
     ++Dropped;
     finishRay(r);
-    return;
+    return false;
   }
   const int* fv = kFace[k];
   const double z = w[0] * g.c[fv[0]][2] + w[1] * g.c[fv[1]][2] + w[2] * g.c[fv[2]][2];
@@ -499,25 +528,33 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const tet::TetEdges& e, unsig
   if (X.cellData) {
     s0 = sx = g.s[0]; // cell scalars: the tetrahedron's own value
   } else {
-    s0 = scalarAt(g, sd, __builtin_ctz(entry));
+    s0 = faceScalar(g, __builtin_ctz(entry), we);
     sx = faceScalar(g, k, w);
   }
+  step.ray = r;
+  step.exit = k;
+  step.dir = dir;
   if (dir > 0) {
     tx = std::max(tx, ray.t);
-    deliver(r, 1, s0, sx, ray.t, tx);
+    step.s0 = s0, step.s1 = sx, step.t0 = ray.t, step.t1 = tx;
   } else {
     tx = std::min(tx, ray.t);
-    deliver(r, -1, sx, s0, tx, ray.t);
+    step.s0 = sx, step.s1 = s0, step.t0 = tx, step.t1 = ray.t;
   }
   ray.t = tx;
-  const uint32_t exit = Tets[tid].face[k];
+  return true;
+}
+
+/// Walker step.ray, through tetrahedron tid, onto the face it leaves by.
+void TileCaster::leave(const Step& step, uint32_t tid) {
+  const uint32_t exit = Tets[tid].face[step.exit];
   if (Faces[exit].boundary) {
     // Left the mesh without meeting its partner: only possible where the sides were not
     // consistent (a degenerate configuration); the partner then finishes on its own.
-    finishRay(r);
+    finishRay(step.ray);
     return;
   }
-  attach(r, exit);
+  attach(step.ray, exit);
 }
 
 /// The scalar at weights w on face k of g: from the face's first value by the differences to
@@ -552,7 +589,7 @@ void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid, const tet::TetEdge
       sf = scalarAt(g, sd, frontFace);
       sb = scalarAt(g, sd, backFace);
     }
-    deliver(fr, 1, sf, sb, f.t, b.t);
+    deliver(Step{fr, 0, 1, sf, sb, f.t, b.t});
   }
   ++C.pieces;
   Ends[fr].mate = br;
@@ -566,11 +603,13 @@ Rgba TileCaster::integrate(double s0, double s1, double t0, double t1) const {
   return integrateExact(X.linear, s0, s1, t1 - t0);
 }
 
-/// A piece of walker `ray`, front to back from (s0, t0) to (s1, t1), clipped to [0, the
-/// pixel's limit], composited over (walkers from the front) or under (from the back) its colour. The
+/// A step's piece (front to back from (s0, t0) to (s1, t1)), clipped to [0, the pixel's limit],
+/// composited over (walkers from the front) or under (from the back) its walker's colour. The
 /// colour is kept in float between pieces: its rounding, ~1e-7 per piece, stays far below an
 /// 8-bit level (the pieces themselves are integrated in double).
-void TileCaster::deliver(uint32_t r, int dir, double s0, double s1, double t0, double t1) {
+void TileCaster::deliver(const Step& step) {
+  const uint32_t r = step.ray;
+  const double s0 = step.s0, s1 = step.s1, t0 = step.t0, t1 = step.t1;
   const double a = std::max(t0, 0.0);
   const double b = t1 <= X.minLimit ? t1 : std::min(t1, double(X.limit[imagePixel(Rays[r])]));
   if (!(b > a)) return;
@@ -583,7 +622,7 @@ void TileCaster::deliver(uint32_t r, int dir, double s0, double s1, double t0, d
   }
   float* c = Rays[r].acc;
   Rgba acc{c[0], c[1], c[2], c[3]};
-  if (dir > 0) acc.over(piece);
+  if (step.dir > 0) acc.over(piece);
   else acc.under(piece);
   c[0] = float(acc.r); c[1] = float(acc.g); c[2] = float(acc.b); c[3] = float(acc.a);
 }
@@ -672,8 +711,7 @@ void TileCaster::process(uint32_t tid) {
   else ++C.tetsTouched;
   const tet::TetEdges e(X.view, Shapes[tid].v, Shapes[tid].c);
   meetTaken(tid, e);
-  for (size_t n = 0; n < taken.size(); ++n)
-    if (!Rays[taken[n]].done()) advance(taken[n], tid, e, 1u << TakenFace[n]);
+  advanceTaken(tid, e);
   // Draining: continue through resident tetrahedra. Inconsistent sides in a degenerate
   // configuration could send a ray back and forth; the bound turns that into a dropped ray.
   const size_t bound = 4 * Tets.size() + 1024;

@@ -205,7 +205,17 @@ private:
   void forceRemaining();
   void attach(uint32_t ray, uint32_t face);
   void addWalker(const SubRay& r); // a new walker at r.t, attached to r.face
+  /// A walker's step through a tetrahedron, between its stages (advanceTaken): its piece front
+  /// to back, from (s0, t0) to (s1, t1), and the face it leaves by.
+  struct Step {
+    uint32_t ray;
+    int exit, dir;
+    double s0, s1, t0, t1;
+  };
   void advance(uint32_t ray, uint32_t tet, const tet::TetEdges& e, unsigned entry);
+  void advanceTaken(uint32_t tet, const tet::TetEdges& e);
+  bool stepThrough(uint32_t ray, const TetShape& g, const tet::TetEdges& e, unsigned entry, Step& step);
+  void leave(const Step& step, uint32_t tet);
   void meet(uint32_t front, uint32_t back, uint32_t tet, const tet::TetEdges& e, int frontFace, int backFace);
   double scalarAt(const TetShape& g, const double sd[6], int face) const;
   static double faceScalar(const TetShape& g, int face, const double w[3]);
@@ -222,11 +232,11 @@ private:
   /// The face of g the ray (X, Y) leaves by, having entered by the faces in `entry`, with the
   /// weights of its exit point there; sd gets the ray's six sides.
   bool exitFace(const TetShape& g, const tet::TetEdges& e, double X, double Y, unsigned entry, int dir, int& k,
-                double w[3], double sd[6]) const;
+                double w[3], double sd[6], double* entryWeights = nullptr) const;
   void freeTet(uint32_t tet);
   void freeFace(uint32_t face);
   uint32_t newFace(bool boundary);
-  void deliver(uint32_t ray, int dir, double s0, double s1, double t0, double t1);
+  void deliver(const Step& step);
   Rgba integrate(double s0, double s1, double t0, double t1) const;
   void sample();
 
@@ -271,6 +281,7 @@ private:
   std::vector<std::pair<uint32_t, uint32_t>> Walk; // (ray, resident tet) when draining
   std::vector<uint32_t> Taken;
   std::vector<uint8_t> TakenFace;      // per taken walker: the face it entered by
+  std::vector<Step> Steps;             // advanceTaken()'s, reused
   uint32_t Stamp = 0;     // meeting round (meetTaken), for Taker
   uint8_t SpawnFaces = 0; // admit(): faces whose other side was transparent
   uint64_t LiveTetCount = 0, LiveFaceCount = 0, RaysInFlight = 0, Dropped = 0, Consumed = 0, Spawned = 0;
