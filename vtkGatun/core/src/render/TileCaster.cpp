@@ -451,7 +451,8 @@ void TileCaster::endAttached(uint32_t fid) {
   Faces[fid].rays = kNone;
 }
 
-bool TileCaster::exitFace(const TetShape& g, const tet::TetEdges& e, double x, double y, unsigned entry, int dir,
+// Inlined into its one caller, stepThrough(): called, it passed its results through memory.
+[[gnu::always_inline]] inline bool TileCaster::exitFace(const TetShape& g, const tet::TetEdges& e, double x, double y, unsigned entry, int dir,
                           int& best, double bw[3], double sd[6], double* entryW) const {
   const unsigned crossed = tet::kCrossing.mask[e.sides(x, y, sd)] & ~entry;
   if (crossed != 0 && (crossed & (crossed - 1)) == 0) {
@@ -496,15 +497,14 @@ void TileCaster::advance(uint32_t r, uint32_t tid, const tet::TetEdges& e, unsig
 /// could not overlap with the next walker's. The faces' lists come out in the same order.
 void TileCaster::advanceTaken(uint32_t tid, const tet::TetEdges& e) {
   const TetShape& g = Shapes[tid];
-  Steps.clear();
+  if (Steps.size() < Taken.size()) Steps.resize(Taken.size()); // (only grows: no clearing per tetrahedron)
+  size_t m = 0;
   for (size_t n = 0; n < Taken.size(); ++n) {
     const uint32_t r = Taken[n];
-    if (Rays[r].done()) continue;
-    Steps.emplace_back();
-    if (!stepThrough(r, g, e, 1u << TakenFace[n], Steps.back())) Steps.pop_back();
+    if (!Rays[r].done() && stepThrough(r, g, e, 1u << TakenFace[n], Steps[m])) ++m;
   }
-  for (const Step& step : Steps) deliver(step);
-  for (const Step& step : Steps) leave(step, tid);
+  for (size_t n = 0; n < m; ++n) deliver(Steps[n]);
+  for (size_t n = 0; n < m; ++n) leave(Steps[n], tid);
 }
 
 /// The geometry of walker r's step through g, entered by face ctz(entry): the face it leaves
@@ -598,7 +598,8 @@ void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid, const tet::TetEdge
   finishRay(br);
 }
 
-Rgba TileCaster::integrate(double s0, double s1, double t0, double t1) const {
+// Inlined into its one caller, deliver(): called, it returned the colour through memory.
+[[gnu::always_inline]] inline Rgba TileCaster::integrate(double s0, double s1, double t0, double t1) const {
   if (X.opt.integrator == Integrator::Sampled) return integrateSampled(X.tf, s0, s1, t0, t1, X.step);
   return integrateExact(X.linear, s0, s1, t1 - t0);
 }
@@ -613,13 +614,13 @@ void TileCaster::deliver(const Step& step) {
   const double a = std::max(t0, 0.0);
   const double b = t1 <= X.minLimit ? t1 : std::min(t1, double(X.limit[imagePixel(Rays[r])]));
   if (!(b > a)) return;
-  Rgba piece;
-  if (a == t0 && b == t1) {
-    piece = integrate(s0, s1, t0, t1);
-  } else {
+  double sa = s0, sb = s1;
+  if (a != t0 || b != t1) { // clipped: the scalars where it is cut
     auto at = [&](double u) { return t1 > t0 ? s0 + (s1 - s0) * (u - t0) / (t1 - t0) : s0; };
-    piece = integrate(at(a), at(b), a, b);
+    sa = at(a);
+    sb = at(b);
   }
+  const Rgba piece = integrate(sa, sb, a, b);
   float* c = Rays[r].acc;
   Rgba acc{c[0], c[1], c[2], c[3]};
   if (step.dir > 0) acc.over(piece);
