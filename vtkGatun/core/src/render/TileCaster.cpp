@@ -509,12 +509,13 @@ void TileCaster::advanceTaken(uint32_t tid, const tet::TetEdges& e) {
 
 /// The geometry of walker r's step through g, entered by face ctz(entry): the face it leaves
 /// by and its piece, front to back; the walker moves to where it leaves. False when it has
-/// nowhere to go (dropped).
-bool TileCaster::stepThrough(uint32_t r, const TetShape& g, const tet::TetEdges& e, unsigned entry, Step& step) {
+/// nowhere to go (dropped). Inlined, as deliver() is, into advanceTaken()'s loops: once per
+/// piece, a call's saving and restoring of registers was a tenth of what the step costs.
+[[gnu::always_inline]] inline bool TileCaster::stepThrough(uint32_t r, const TetShape& g, const tet::TetEdges& e, unsigned entry, Step& step) {
   SubRay& ray = Rays[r];
   const int dir = ray.dir();
   int k;
-  double w[3], sd[6], we[3];
+  double w[3] = {}, sd[6], we[3]; // (w: exitFace sets it when it returns true; GCC cannot tell once inlined)
   if (!exitFace(g, e, X.view.X(ray.i()), X.view.Y(ray.j()), entry, dir, k, w, sd, X.cellData ? nullptr : we)) {
     ++Dropped;
     finishRay(r);
@@ -608,7 +609,7 @@ void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid, const tet::TetEdge
 /// composited over (walkers from the front) or under (from the back) its walker's colour. The
 /// colour is kept in float between pieces: its rounding, ~1e-7 per piece, stays far below an
 /// 8-bit level (the pieces themselves are integrated in double).
-void TileCaster::deliver(const Step& step) {
+[[gnu::always_inline]] inline void TileCaster::deliver(const Step& step) {
   const uint32_t r = step.ray;
   const double s0 = step.s0, s1 = step.s1, t0 = step.t0, t1 = step.t1;
   const double a = std::max(t0, 0.0);
@@ -628,7 +629,8 @@ void TileCaster::deliver(const Step& step) {
   c[0] = float(acc.r); c[1] = float(acc.g); c[2] = float(acc.b); c[3] = float(acc.a);
 }
 
-void TileCaster::attach(uint32_t r, uint32_t fid) {
+// Inlined into its one caller, leave(), once per piece.
+[[gnu::always_inline]] inline void TileCaster::attach(uint32_t r, uint32_t fid) {
   LiveFace& f = Faces[fid];
   if (f.transparentSide) { // the run ends: what lies beyond is transparent
     finishRay(r);
