@@ -452,8 +452,9 @@ void TileCaster::endAttached(uint32_t fid) {
 }
 
 // Inlined into its one caller, stepThrough(): called, it passed its results through memory.
-[[gnu::always_inline]] inline bool TileCaster::exitFace(const TetShape& g, const tet::TetEdges& e, double x, double y, unsigned entry, int dir,
-                          int& best, double bw[3], double sd[6], double* entryW) const {
+[[gnu::always_inline]] inline bool TileCaster::exitFace(const TetShape& g, const tet::TetEdges& e, double x, double y,
+                                                        unsigned entry, int dir, int& best, double bw[3], double sd[6],
+                                                        double* entryW) const {
   const unsigned crossed = tet::kCrossing.mask[e.sides(x, y, sd)] & ~entry;
   if (crossed != 0 && (crossed & (crossed - 1)) == 0) {
     // With consistent sides the line crosses two faces: the one it came through and this one.
@@ -511,7 +512,8 @@ void TileCaster::advanceTaken(uint32_t tid, const tet::TetEdges& e) {
 /// by and its piece, front to back; the walker moves to where it leaves. False when it has
 /// nowhere to go (dropped). Inlined, as deliver() is, into advanceTaken()'s loops: once per
 /// piece, a call's saving and restoring of registers was a tenth of what the step costs.
-[[gnu::always_inline]] inline bool TileCaster::stepThrough(uint32_t r, const TetShape& g, const tet::TetEdges& e, unsigned entry, Step& step) {
+[[gnu::always_inline]] inline bool TileCaster::stepThrough(uint32_t r, const TetShape& g, const tet::TetEdges& e,
+                                                           unsigned entry, Step& step) {
   SubRay& ray = Rays[r];
   const int dir = ray.dir();
   int k;

@@ -230,7 +230,8 @@ private:
   void moveWalker(uint32_t ray, uint32_t to);
   void buildRuns();
   /// The face of g the ray (X, Y) leaves by, having entered by the faces in `entry`, with the
-  /// weights of its exit point there; sd gets the ray's six sides.
+  /// weights of its exit point there; sd gets the ray's six sides, and entryWeights (when
+  /// given, with a one-face `entry`) the weights of its entry point.
   bool exitFace(const TetShape& g, const tet::TetEdges& e, double X, double Y, unsigned entry, int dir, int& k,
                 double w[3], double sd[6], double* entryWeights = nullptr) const;
   void freeTet(uint32_t tet);
