@@ -548,8 +548,8 @@ void TileCaster::advanceTaken(uint32_t tid, const tet::TetEdges& e) {
   return true;
 }
 
-/// Walker step.ray, through tetrahedron tid, onto the face it leaves by.
-void TileCaster::leave(const Step& step, uint32_t tid) {
+/// Walker step.ray, through tetrahedron tid, onto the face it leaves by (inlined: once per piece).
+[[gnu::always_inline]] inline void TileCaster::leave(const Step& step, uint32_t tid) {
   const uint32_t exit = Tets[tid].face[step.exit];
   if (Faces[exit].boundary) {
     // Left the mesh without meeting its partner: only possible where the sides were not
@@ -631,7 +631,7 @@ void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid, const tet::TetEdge
   c[0] = float(acc.r); c[1] = float(acc.g); c[2] = float(acc.b); c[3] = float(acc.a);
 }
 
-// Inlined into its one caller, leave(), once per piece.
+// Inlined into its one caller, leave(), once per piece (as leave() is into its callers).
 [[gnu::always_inline]] inline void TileCaster::attach(uint32_t r, uint32_t fid) {
   LiveFace& f = Faces[fid];
   if (f.transparentSide) { // the run ends: what lies beyond is transparent
