@@ -571,13 +571,6 @@ double TileCaster::faceScalar(const TetShape& g, int k, const double w[3]) {
   return s0 + w[1] * (g.s[fv[1]] - s0) + w[2] * (g.s[fv[2]] - s0);
 }
 
-/// The scalar where a ray with sides sd crosses face k of g, which it crosses.
-double TileCaster::scalarAt(const TetShape& g, const double sd[6], int k) const {
-  double w[3];
-  tet::TetEdges::faceWeights(k, sd, w);
-  return faceScalar(g, k, w);
-}
-
 /// Front walker fr and back walker br of one pixel, in tetrahedron tid by faces frontFace and
 /// backFace: the piece between them ends their run.
 void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid, const tet::TetEdges& e, int frontFace, int backFace) {
@@ -589,8 +582,10 @@ void TileCaster::meet(uint32_t fr, uint32_t br, uint32_t tid, const tet::TetEdge
     if (!X.cellData) { // where each entered: both on the same pixel ray, so the same sides
       double sd[6];
       e.sides(X.view.X(f.i()), X.view.Y(f.j()), sd);
-      sf = scalarAt(g, sd, frontFace);
-      sb = scalarAt(g, sd, backFace);
+      double wf[3], wb[3];
+      tet::TetEdges::faceWeights(frontFace, backFace, sd, wf, wb);
+      sf = faceScalar(g, frontFace, wf);
+      sb = faceScalar(g, backFace, wb);
     }
     deliver(Step{fr, 0, 1, sf, sb, f.t, b.t});
   }

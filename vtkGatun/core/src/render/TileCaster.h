@@ -217,7 +217,6 @@ private:
   bool stepThrough(uint32_t ray, const TetShape& g, const tet::TetEdges& e, unsigned entry, Step& step);
   void leave(const Step& step, uint32_t tet);
   void meet(uint32_t front, uint32_t back, uint32_t tet, const tet::TetEdges& e, int frontFace, int backFace);
-  double scalarAt(const TetShape& g, const double sd[6], int face) const;
   static double faceScalar(const TetShape& g, int face, const double w[3]);
   void finishRay(uint32_t ray);
   uint32_t bandPixel(const SubRay& r) const { return uint32_t(Band.local(r.j())) * uint32_t(X.view.width) + uint32_t(r.i()); }
