@@ -148,9 +148,9 @@ bool ViewFrame::pixelsOf(const double box[4], bool bounded, double margin, int r
   return i0 <= i1 && j0 <= j1;
 }
 
-bool ViewFrame::crossing(int i, int j, const uint32_t ids[3], const double* const c[3], double& t) const {
+bool ViewFrame::crossing(int i, int j, const TriangleEdges& e, const double* const c[3], double& t) const {
   double w[3];
-  if (!crossTriangle(*this, X(i), Y(j), ids, c, w)) return false;
+  if (!e.cross(X(i), Y(j), w)) return false;
   t = rayT(i, j, w[0] * c[0][2] + w[1] * c[1][2] + w[2] * c[2][2]);
   return true;
 }

@@ -31,6 +31,8 @@ struct EdgeLine {
   double a, b, c;
 };
 
+class TriangleEdges;
+
 /// The camera's frame and the (X, Y) of every pixel column and row.
 class ViewFrame {
 public:
@@ -67,9 +69,10 @@ public:
   /// unbounded), clipped to the image and to rows [rowLo, rowHi); false when there are none.
   bool pixelsOf(const double box[4], bool bounded, double margin, int rowLo, int rowHi, int& i0, int& i1, int& j0,
                 int& j1) const;
-  /// Where pixel (i, j)'s ray crosses triangle (ids, c): its ray parameter t; false when it does
-  /// not. (No scalar: a walker finds the scalar where it stands from the face it entered by.)
-  bool crossing(int i, int j, const uint32_t ids[3], const double* const c[3], double& t) const;
+  /// Where pixel (i, j)'s ray crosses the triangle with corners c and edges e: its ray
+  /// parameter t; false when it does not. (No scalar: a walker finds the scalar where it stands
+  /// from the face it entered by.)
+  bool crossing(int i, int j, const TriangleEdges& e, const double* const c[3], double& t) const;
   /// Depth of a camera-space point with respect to the eye's plane (perspective), for telling
   /// points in front of the eye from points behind it.
   static double depth(const double c[3]) { return c[2]; }
@@ -98,26 +101,48 @@ inline double sideAt(const EdgeLine& e, double X, double Y) {
   return s != 0.0 ? s : 1e-300;
 }
 
-/// The side of the ray against edge (p, q) oriented from p to q, whatever their ids.
-inline double orientedSide(const ViewFrame& view, double X, double Y, uint32_t idP, const double* p, uint32_t idQ,
-                           const double* q) {
-  if (idP < idQ) return sideAt(view.edge(p, q), X, Y);
-  return -sideAt(view.edge(q, p), X, Y);
+/// Edge (p, q)'s line oriented from p to q, whatever their ids: computed for the endpoints in
+/// id order and negated when they come the other way. Negation is exact, so its sides are
+/// those of the line in id order with their signs flipped, bit for bit, and `zero` is the side
+/// an exact zero takes (sideAt()'s, oriented alike). TetEdges and TriangleEdges take every
+/// line from here: the boundary projection and every tetrahedron around an edge then see the
+/// same sides.
+inline EdgeLine orientedLine(const ViewFrame& view, uint32_t idP, const double* p, uint32_t idQ, const double* q,
+                             double& zero) {
+  const bool flip = !(idP < idQ); // equal ids (a repeated vertex) count as reversed
+  const EdgeLine e = flip ? view.edge(q, p) : view.edge(p, q);
+  const double sign = flip ? -1.0 : 1.0;
+  zero = sign * 1e-300;
+  return {sign * e.a, sign * e.b, sign * e.c};
 }
 
-/// Crossing of triangle (0, 1, 2) by the ray (X, Y): the three sides share a sign. On a crossing,
-/// w gets the barycentric weights (summing to 1).
-inline bool crossTriangle(const ViewFrame& view, double X, double Y, const uint32_t id[3], const double* const c[3],
-                          double w[3]) {
-  const double s01 = orientedSide(view, X, Y, id[0], c[0], id[1], c[1]);
-  const double s12 = orientedSide(view, X, Y, id[1], c[1], id[2], c[2]);
-  const double s20 = orientedSide(view, X, Y, id[2], c[2], id[0], c[0]);
-  if (!((s01 > 0 && s12 > 0 && s20 > 0) || (s01 < 0 && s12 < 0 && s20 < 0))) return false;
-  const double sum = s01 + s12 + s20;
-  w[0] = s12 / sum;
-  w[1] = s20 / sum;
-  w[2] = s01 / sum;
-  return true;
-}
+/// A triangle's three edge lines, (0, 1), (1, 2) and (2, 0), for all the pixel rays of its
+/// screen box: computed once per triangle, where each pixel's crossing test used to compute
+/// them again (a boundary face's box holds a few dozen pixels).
+class TriangleEdges {
+public:
+  TriangleEdges(const ViewFrame& view, const uint32_t id[3], const double* const c[3]) {
+    for (int q = 0; q < 3; ++q) L[q] = orientedLine(view, id[q], c[q], id[(q + 1) % 3], c[(q + 1) % 3], Zero[q]);
+  }
+  /// Crossing of the triangle by the ray (X, Y): the three sides share a sign. On a crossing,
+  /// w gets the barycentric weights (summing to 1).
+  bool cross(double X, double Y, double w[3]) const {
+    const double s01 = side(0, X, Y), s12 = side(1, X, Y), s20 = side(2, X, Y);
+    if (!((s01 > 0 && s12 > 0 && s20 > 0) || (s01 < 0 && s12 < 0 && s20 < 0))) return false;
+    const double sum = s01 + s12 + s20;
+    w[0] = s12 / sum;
+    w[1] = s20 / sum;
+    w[2] = s01 / sum;
+    return true;
+  }
+
+private:
+  double side(int q, double X, double Y) const {
+    const double s = L[q].a * X + L[q].b * Y + L[q].c;
+    return s != 0.0 ? s : Zero[q];
+  }
+  EdgeLine L[3];
+  double Zero[3];
+};
 
 } // namespace gatun

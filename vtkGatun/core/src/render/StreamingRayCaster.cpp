@@ -97,10 +97,11 @@ void StreamingRayCaster::forEachCrossing(uint32_t face, int row0, int row1, Visi
   int i0, i1, j0, j1;
   if (!View.pixelsOf(box, bounded, kSearchMargin, row0, row1, i0, i1, j0, j1)) return;
   const double* cc[3] = {c[0], c[1], c[2]};
+  const TriangleEdges edges(View, v, cc);
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
       double t;
-      if (View.crossing(i, j, v, cc, t)) visit(Crossing{uint32_t(j) * uint32_t(Cam.width) + uint32_t(i), face, t});
+      if (View.crossing(i, j, edges, cc, t)) visit(Crossing{uint32_t(j) * uint32_t(Cam.width) + uint32_t(i), face, t});
     }
 }
 

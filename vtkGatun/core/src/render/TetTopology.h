@@ -38,11 +38,9 @@ struct CrossingTable {
 };
 constexpr CrossingTable kCrossing;
 
-/// A tetrahedron's six edge lines oriented as kEdge, each computed for its endpoints in vertex-id
-/// order (what makes neighbours agree bit for bit) and negated where kEdge has them the other
-/// way: negation is exact, so the sides are those of orientedSide(), and so is the side an exact
-/// zero takes (sideAt()'s, oriented alike). One array per coefficient: the six sides are then
-/// six independent multiply-adds, with no branch on the orientation.
+/// A tetrahedron's six edge lines oriented as kEdge (orientedLine(): what makes neighbours agree
+/// bit for bit). One array per coefficient: the six sides are then six independent
+/// multiply-adds, with no branch on the orientation.
 struct TetEdges {
   alignas(16) double a[6];
   alignas(16) double b[6];
@@ -51,13 +49,10 @@ struct TetEdges {
   TetEdges(const ViewFrame& view, const uint32_t v[4], const double (*p)[3]) {
     for (int k = 0; k < 6; ++k) {
       const int i = kEdge[k][0], j = kEdge[k][1];
-      const bool flip = !(v[i] < v[j]); // as orientedSide(): equal ids (a repeated vertex) count as reversed
-      const EdgeLine e = flip ? view.edge(p[j], p[i]) : view.edge(p[i], p[j]);
-      const double sign = flip ? -1.0 : 1.0;
-      a[k] = sign * e.a;
-      b[k] = sign * e.b;
-      c[k] = sign * e.c;
-      zero[k] = sign * 1e-300;
+      const EdgeLine e = orientedLine(view, v[i], p[i], v[j], p[j], zero[k]);
+      a[k] = e.a;
+      b[k] = e.b;
+      c[k] = e.c;
     }
   }
   /// Ray (x, y)'s sides against the six edges; returns their sign pattern (bit e set where side

@@ -322,11 +322,12 @@ void TileCaster::spawn(uint32_t fid, uint32_t into, int k) {
   const bool bounded = X.view.screenBox(corners, 3, box);
   int i0, i1, j0, j1;
   if (!X.view.pixelsOf(box, bounded, kSearchMargin, Band.first(), Band.last() + 1, i0, i1, j0, j1)) return;
+  const TriangleEdges edges(X.view, ids, c);
   for (int j = j0; j <= j1; ++j) {
     if (Band.local(j) < 0) continue; // another band's row
     for (int i = i0; i <= i1; ++i) {
       SubRay r;
-      if (!X.view.crossing(i, j, ids, c, r.t)) continue;
+      if (!X.view.crossing(i, j, edges, c, r.t)) continue;
       const double along = alongRay(X.view, nrm, i, j);
       if (along == 0) continue; // in the face's plane: the ray does not enter through it
       // None on a segment the setup left out (wholly behind the rays' origin or beyond their
