@@ -9,35 +9,63 @@
 
 namespace gatun {
 
+namespace {
+
+/// What rayForPixel() builds from the camera alone: built once, it serves every pixel.
+struct PixelFrame {
+  double f[3], r[3], u[3], aspect, t = 0;
+  explicit PixelFrame(const Camera& c) : f{c.focalPoint[0] - c.position[0], c.focalPoint[1] - c.position[1], c.focalPoint[2] - c.position[2]} {
+    normalize(f);
+    cross(f, c.viewUp, r);
+    normalize(r);
+    cross(r, f, u);
+    aspect = double(c.width) / double(c.height);
+    if (!c.parallel) t = std::tan(0.5 * c.viewAngle * M_PI / 180.0);
+  }
+  /// The perspective ray's direction before normalization, and its length (1 / cos(angle to axis)).
+  double direction(double x, double y, double d[3]) const {
+    for (int k = 0; k < 3; ++k) d[k] = f[k] + r[k] * x * t * aspect + u[k] * y * t;
+    return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  }
+  static double x(const Camera& c, int i) { return 2.0 * (i + 0.5) / c.width - 1.0; }
+  static double y(const Camera& c, int j) { return 2.0 * (j + 0.5) / c.height - 1.0; }
+};
+
+} // namespace
+
 Ray rayForPixel(const Camera& c, int i, int j) {
-  double f[3] = {c.focalPoint[0] - c.position[0], c.focalPoint[1] - c.position[1], c.focalPoint[2] - c.position[2]};
-  normalize(f);
-  double r[3], u[3];
-  cross(f, c.viewUp, r);
-  normalize(r);
-  cross(r, f, u);
-  const double aspect = double(c.width) / double(c.height);
-  const double x = 2.0 * (i + 0.5) / c.width - 1.0, y = 2.0 * (j + 0.5) / c.height - 1.0;
+  const PixelFrame fr(c);
+  const double x = PixelFrame::x(c, i), y = PixelFrame::y(c, j);
   Ray ray;
   if (c.parallel) {
     const double h = c.parallelScale;
     for (int k = 0; k < 3; ++k) {
-      ray.direction[k] = f[k];
-      ray.origin[k] = c.position[k] + r[k] * x * h * aspect + u[k] * y * h + f[k] * c.nearClip;
+      ray.direction[k] = fr.f[k];
+      ray.origin[k] = c.position[k] + fr.r[k] * x * h * fr.aspect + fr.u[k] * y * h + fr.f[k] * c.nearClip;
     }
     ray.tMax = c.farClip - c.nearClip;
     return ray;
   }
-  const double t = std::tan(0.5 * c.viewAngle * M_PI / 180.0);
   double d[3];
-  for (int k = 0; k < 3; ++k) d[k] = f[k] + r[k] * x * t * aspect + u[k] * y * t;
-  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]); // = 1 / cos(angle to axis)
+  const double len = fr.direction(x, y, d);
   for (int k = 0; k < 3; ++k) {
     ray.direction[k] = d[k] / len;
     ray.origin[k] = c.position[k] + d[k] * c.nearClip; // on the near plane
   }
   ray.tMax = (c.farClip - c.nearClip) * len;
   return ray;
+}
+
+void rayLengths(const Camera& c, std::vector<float>& out) {
+  out.assign(size_t(c.width) * size_t(c.height), float(c.farClip - c.nearClip));
+  if (c.parallel) return;
+  const PixelFrame fr(c);
+  for (int j = 0; j < c.height; ++j)
+    for (int i = 0; i < c.width; ++i) {
+      double d[3];
+      out[size_t(j) * size_t(c.width) + size_t(i)] =
+          float((c.farClip - c.nearClip) * fr.direction(PixelFrame::x(c, i), PixelFrame::y(c, j), d));
+    }
 }
 
 Status checkCamera(const Camera& c) {

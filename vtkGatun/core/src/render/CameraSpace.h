@@ -33,6 +33,10 @@ struct EdgeLine {
 
 class TriangleEdges;
 
+/// float(rayForPixel(c, i, j).tMax) of every pixel (i, j), at j * width + i: the camera's frame
+/// built once, not once per pixel.
+void rayLengths(const Camera& c, std::vector<float>& out);
+
 /// The camera's frame and the (X, Y) of every pixel column and row.
 class ViewFrame {
 public:

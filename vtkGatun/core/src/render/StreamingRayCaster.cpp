@@ -448,12 +448,9 @@ Status StreamingRayCaster::run(Image& image, RenderCounters& counters) {
   if (Tf.colorX.size() != Tf.colorRGB.size() || Tf.opacityX.size() != Tf.opacity.size() || !(Tf.unitDistance > 0))
     return {StatusCode::InvalidArgument, "invalid transfer function"};
   const size_t npix = size_t(Cam.width) * Cam.height;
-  Limit.assign(npix, 0.f);
-  for (uint32_t p = 0; p < npix; ++p) {
-    Ray r = rayForPixel(Cam, int(p % uint32_t(Cam.width)), int(p / uint32_t(Cam.width)));
-    Limit[p] = float(r.tMax);
-    if (Opt.depthLimit.size() == npix) Limit[p] = std::min(Limit[p], Opt.depthLimit[p]);
-  }
+  rayLengths(Cam, Limit);
+  if (Opt.depthLimit.size() == npix)
+    for (size_t p = 0; p < npix; ++p) Limit[p] = std::min(Limit[p], Opt.depthLimit[p]);
   image.width = Cam.width;
   image.height = Cam.height;
   image.rgba.assign(npix * 4, 0.f);
