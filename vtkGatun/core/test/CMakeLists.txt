@@ -6,6 +6,7 @@ add_executable(gatun_core_tests
   PiecesTest.cpp
   PieceRenderTest.cpp
   OpticsTest.cpp
+  CameraSpaceTest.cpp
   ReferenceRenderer.cpp
   RenderMeshes.cpp
   ImageCompare.cpp

@@ -14,7 +14,8 @@ namespace {
 /// What rayForPixel() builds from the camera alone: built once, it serves every pixel.
 struct PixelFrame {
   double f[3], r[3], u[3], aspect, t = 0;
-  explicit PixelFrame(const Camera& c) : f{c.focalPoint[0] - c.position[0], c.focalPoint[1] - c.position[1], c.focalPoint[2] - c.position[2]} {
+  explicit PixelFrame(const Camera& c)
+      : f{c.focalPoint[0] - c.position[0], c.focalPoint[1] - c.position[1], c.focalPoint[2] - c.position[2]} {
     normalize(f);
     cross(f, c.viewUp, r);
     normalize(r);
@@ -92,8 +93,8 @@ Status checkCamera(const Camera& c) {
 
 namespace {
 // The caster's pixel centres are displaced by this fraction of a pixel so that rays of
-// axis-aligned views do not run exactly through vertices and along edges (sideAt() resolves
-// what remains exact).
+// axis-aligned views do not run exactly through vertices and along edges (orientedLine()'s
+// zero side resolves what remains exact).
 constexpr double kJitterX = 0.7071067811865476e-6, kJitterY = 0.5773502691896258e-6;
 
 /// How far the caster moves a perspective eye from the camera's position: 2^-26 of the distance

@@ -98,19 +98,13 @@ constexpr double kSearchMargin = 1.0;
 /// boxes of triangles near the eye's plane are huge, or infinite.
 inline int clampedIndex(double v, int n) { return int(std::max(-1.0, std::min(double(n) + 1.0, v))); }
 
-/// Antisymmetric and never zero: an exact zero (the ray meets the edge's line) is resolved by
-/// vertex ids, as if the ray were displaced by an infinitesimal amount the same for all edges.
-inline double sideAt(const EdgeLine& e, double X, double Y) {
-  const double s = e.a * X + e.b * Y + e.c;
-  return s != 0.0 ? s : 1e-300;
-}
-
 /// Edge (p, q)'s line oriented from p to q, whatever their ids: computed for the endpoints in
 /// id order and negated when they come the other way. Negation is exact, so its sides are
-/// those of the line in id order with their signs flipped, bit for bit, and `zero` is the side
-/// an exact zero takes (sideAt()'s, oriented alike). TetEdges and TriangleEdges take every
-/// line from here: the boundary projection and every tetrahedron around an edge then see the
-/// same sides.
+/// those of the line in id order with their signs flipped, bit for bit. A side is never zero:
+/// where the ray meets the edge's line exactly it takes `zero`, 1e-300 for the line in id order
+/// (oriented alike), as if the ray were displaced by an infinitesimal amount the same for all
+/// edges. TetEdges and TriangleEdges take every line from here: the boundary projection and
+/// every tetrahedron around an edge then see the same sides.
 inline EdgeLine orientedLine(const ViewFrame& view, uint32_t idP, const double* p, uint32_t idQ, const double* q,
                              double& zero) {
   const bool flip = !(idP < idQ); // equal ids (a repeated vertex) count as reversed

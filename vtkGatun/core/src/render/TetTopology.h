@@ -60,8 +60,8 @@ struct TetEdges {
   int sides(double x, double y, double sd[6]) const {
     int signs = 0;
 #if defined(__SSE2__)
-    // Two at a time: the same operations in the same order as sideAt() (the core is built with
-    // -ffp-contract=off), so the same bits; a third of the instructions of the scalar loop.
+    // Two at a time: the same operations in the same order as the scalar loop below (the core
+    // is built with -ffp-contract=off), so the same bits, with a third of its instructions.
     const __m128d X = _mm_set1_pd(x), Y = _mm_set1_pd(y), zeros = _mm_setzero_pd();
     for (int k = 0; k < 6; k += 2) {
       __m128d s = _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_load_pd(a + k), X), _mm_mul_pd(_mm_load_pd(b + k), Y)),
