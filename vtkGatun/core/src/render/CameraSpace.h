@@ -116,7 +116,7 @@ inline EdgeLine orientedLine(const ViewFrame& view, uint32_t idP, const double* 
 
 /// A triangle's three edge lines, (0, 1), (1, 2) and (2, 0), for all the pixel rays of its
 /// screen box: computed once per triangle, where each pixel's crossing test used to compute
-/// them again (a boundary face's box holds a few dozen pixels).
+/// them again.
 class TriangleEdges {
 public:
   TriangleEdges(const ViewFrame& view, const uint32_t id[3], const double* const c[3]) {
