@@ -58,8 +58,12 @@ Ray rayForPixel(const Camera& c, int i, int j) {
 }
 
 void rayLengths(const Camera& c, std::vector<float>& out) {
-  out.assign(size_t(c.width) * size_t(c.height), float(c.farClip - c.nearClip));
-  if (c.parallel) return;
+  const size_t n = size_t(c.width) * size_t(c.height);
+  if (c.parallel) {
+    out.assign(n, float(c.farClip - c.nearClip));
+    return;
+  }
+  out.resize(n); // every one written below
   const PixelFrame fr(c);
   for (int j = 0; j < c.height; ++j)
     for (int i = 0; i < c.width; ++i) {
