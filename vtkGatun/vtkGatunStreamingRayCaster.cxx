@@ -1077,6 +1077,7 @@ void vtkGatunStreamingRayCaster::RenderInternal(
            ->Element,
         toWorld);
       options.depthLimit.assign(size_t(castWidth) * size_t(castHeight), FLT_MAX);
+      const gatun::PixelRays rays(cam); // the camera's frame once, not once per covered pixel
       bool any = false;
       for (int j = 0; j < castHeight; ++j)
       {
@@ -1100,7 +1101,7 @@ void vtkGatunStreamingRayCaster::RenderInternal(
           }
           double point[3] = { world[0] / world[3], world[1] / world[3], world[2] / world[3] };
           TransformPoint(toData, point, point);
-          const gatun::Ray ray = gatun::rayForPixel(cam, i, j);
+          const gatun::Ray ray = rays(i, j);
           const double t = (point[0] - ray.origin[0]) * ray.direction[0] +
             (point[1] - ray.origin[1]) * ray.direction[1] +
             (point[2] - ray.origin[2]) * ray.direction[2];

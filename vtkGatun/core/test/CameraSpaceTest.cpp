@@ -1,6 +1,7 @@
 // The caster's geometry against itself: the boundary projection's crossing test (TriangleEdges)
 // and the walkers' (TetEdges) must say the same of every ray, also where a ray runs exactly
-// through a vertex or along an edge; and the rays' lengths of a frame are rayForPixel()'s.
+// through a vertex or along an edge; the pixels' rays (PixelRays) follow VTK's camera
+// conventions; and the rays' lengths of a frame are rayForPixel()'s.
 #include "render/CameraSpace.h"
 #include "render/TetTopology.h"
 
@@ -8,6 +9,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace gatun;
@@ -33,6 +35,60 @@ Camera testCamera(bool parallel, int width, int height, double viewAngle) {
 }
 
 } // namespace
+
+TEST(CameraSpace, PixelRaysFollowVtkConventions) {
+  // The frame built here on its own: view direction f, right r = f x up, true up u = r x f.
+  auto unit = [](const double a[3], double out[3]) {
+    const double n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    for (int k = 0; k < 3; ++k) out[k] = a[k] / n;
+  };
+  auto dot3 = [](const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  for (bool parallel : {false, true}) {
+    const Camera c = testCamera(parallel, 37, 23, 50.0);
+    const double fd[3] = {c.focalPoint[0] - c.position[0], c.focalPoint[1] - c.position[1],
+                          c.focalPoint[2] - c.position[2]};
+    double f[3], r[3], u[3], rr[3];
+    unit(fd, f);
+    rr[0] = f[1] * c.viewUp[2] - f[2] * c.viewUp[1];
+    rr[1] = f[2] * c.viewUp[0] - f[0] * c.viewUp[2];
+    rr[2] = f[0] * c.viewUp[1] - f[1] * c.viewUp[0];
+    unit(rr, r);
+    u[0] = r[1] * f[2] - r[2] * f[1];
+    u[1] = r[2] * f[0] - r[0] * f[2];
+    u[2] = r[0] * f[1] - r[1] * f[0];
+    const double aspect = 37.0 / 23.0, tanHalf = std::tan(25.0 * M_PI / 180.0);
+    const PixelRays rays(c);
+    for (int j = 0; j < c.height; ++j)
+      for (int i = 0; i < c.width; ++i) {
+        const Ray ray = rays(i, j);
+        SCOPED_TRACE(std::string(parallel ? "parallel" : "perspective") + ", pixel " + std::to_string(i) + ", " +
+                     std::to_string(j));
+        const double x = 2.0 * (i + 0.5) / 37 - 1.0, y = 2.0 * (j + 0.5) / 23 - 1.0; // pixel centre, NDC
+        const double o[3] = {ray.origin[0] - c.position[0], ray.origin[1] - c.position[1], ray.origin[2] - c.position[2]};
+        const double* d = ray.direction;
+        EXPECT_NEAR(dot3(d, d), 1.0, 1e-14);
+        EXPECT_NEAR(dot3(o, f), c.nearClip, 1e-12); // starts on the near plane
+        const double end[3] = {o[0] + d[0] * ray.tMax, o[1] + d[1] * ray.tMax, o[2] + d[2] * ray.tMax};
+        EXPECT_NEAR(dot3(end, f), c.farClip, 1e-11); // ends on the far plane
+        if (parallel) {
+          EXPECT_NEAR(dot3(d, f), 1.0, 1e-14);
+          EXPECT_NEAR(dot3(o, r), x * c.parallelScale * aspect, 1e-12);
+          EXPECT_NEAR(dot3(o, u), y * c.parallelScale, 1e-12);
+        } else { // through the eye and the pixel centre on the image plane
+          EXPECT_NEAR(dot3(d, r) / dot3(d, f), x * tanHalf * aspect, 1e-12);
+          EXPECT_NEAR(dot3(d, u) / dot3(d, f), y * tanHalf, 1e-12);
+          EXPECT_NEAR(dot3(o, r) / dot3(o, f), x * tanHalf * aspect, 1e-12);
+          EXPECT_NEAR(dot3(o, u) / dot3(o, f), y * tanHalf, 1e-12);
+        }
+        const Ray single = rayForPixel(c, i, j); // the same ray, bit for bit
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_EQ(single.origin[k], ray.origin[k]);
+          EXPECT_EQ(single.direction[k], ray.direction[k]);
+        }
+        EXPECT_EQ(single.tMax, ray.tMax);
+      }
+  }
+}
 
 TEST(CameraSpace, RayLengthsAreThoseOfRayForPixel) {
   // Bit for bit: they are the limits of the pixels' rays, and the images must not change.

@@ -35,6 +35,24 @@ struct Ray {
   double tMax;         // distance from origin to the far plane along the ray
 };
 Ray rayForPixel(const Camera& c, int i, int j);
+/// rayForPixel() for many pixels of one camera: the camera's frame (and, in perspective, a
+/// tan()) built once, not once per pixel; the same rays bit for bit. Keeps a copy of the camera.
+class PixelRays {
+public:
+  explicit PixelRays(const Camera& c);
+  Ray operator()(int i, int j) const;
+  /// operator()(i, j).tMax alone.
+  double length(int i, int j) const;
+
+private:
+  /// The perspective direction through pixel (i, j) before normalization; returns its length.
+  double direction(int i, int j, double d[3]) const;
+  double X(int i) const { return 2.0 * (i + 0.5) / Cam.width - 1.0; }
+  double Y(int j) const { return 2.0 * (j + 0.5) / Cam.height - 1.0; }
+  Camera Cam;
+  double F[3], R[3], U[3]; // view direction, right, up (orthonormal)
+  double Aspect, Tan = 0;  // width / height; tan(half the view angle) in perspective
+};
 /// InvalidArgument, saying why, for a camera no image can be made with: a value not finite,
 /// the position on the focal point, a view-up along the view direction, a view angle outside
 /// (0, 180) degrees, a parallel scale not positive, or clipping planes not 0 <= near < far

@@ -9,53 +9,50 @@
 
 namespace gatun {
 
-namespace {
+PixelRays::PixelRays(const Camera& c)
+    : Cam(c), F{c.focalPoint[0] - c.position[0], c.focalPoint[1] - c.position[1], c.focalPoint[2] - c.position[2]} {
+  normalize(F);
+  cross(F, c.viewUp, R);
+  normalize(R);
+  cross(R, F, U);
+  Aspect = double(c.width) / double(c.height);
+  if (!c.parallel) Tan = std::tan(0.5 * c.viewAngle * M_PI / 180.0);
+}
 
-/// What rayForPixel() builds from the camera alone: built once, it serves every pixel.
-struct PixelFrame {
-  double f[3], r[3], u[3], aspect, t = 0;
-  explicit PixelFrame(const Camera& c)
-      : f{c.focalPoint[0] - c.position[0], c.focalPoint[1] - c.position[1], c.focalPoint[2] - c.position[2]} {
-    normalize(f);
-    cross(f, c.viewUp, r);
-    normalize(r);
-    cross(r, f, u);
-    aspect = double(c.width) / double(c.height);
-    if (!c.parallel) t = std::tan(0.5 * c.viewAngle * M_PI / 180.0);
-  }
-  /// The perspective ray's direction before normalization, and its length (1 / cos(angle to axis)).
-  double direction(double x, double y, double d[3]) const {
-    for (int k = 0; k < 3; ++k) d[k] = f[k] + r[k] * x * t * aspect + u[k] * y * t;
-    return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-  }
-  static double x(const Camera& c, int i) { return 2.0 * (i + 0.5) / c.width - 1.0; }
-  static double y(const Camera& c, int j) { return 2.0 * (j + 0.5) / c.height - 1.0; }
-};
+double PixelRays::direction(int i, int j, double d[3]) const {
+  const double x = X(i), y = Y(j);
+  for (int k = 0; k < 3; ++k) d[k] = F[k] + R[k] * x * Tan * Aspect + U[k] * y * Tan;
+  return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
 
-} // namespace
-
-Ray rayForPixel(const Camera& c, int i, int j) {
-  const PixelFrame fr(c);
-  const double x = PixelFrame::x(c, i), y = PixelFrame::y(c, j);
+Ray PixelRays::operator()(int i, int j) const {
   Ray ray;
-  if (c.parallel) {
-    const double h = c.parallelScale;
+  if (Cam.parallel) {
+    const double x = X(i), y = Y(j), h = Cam.parallelScale;
     for (int k = 0; k < 3; ++k) {
-      ray.direction[k] = fr.f[k];
-      ray.origin[k] = c.position[k] + fr.r[k] * x * h * fr.aspect + fr.u[k] * y * h + fr.f[k] * c.nearClip;
+      ray.direction[k] = F[k];
+      ray.origin[k] = Cam.position[k] + R[k] * x * h * Aspect + U[k] * y * h + F[k] * Cam.nearClip;
     }
-    ray.tMax = c.farClip - c.nearClip;
+    ray.tMax = Cam.farClip - Cam.nearClip;
     return ray;
   }
   double d[3];
-  const double len = fr.direction(x, y, d);
+  const double len = direction(i, j, d);
   for (int k = 0; k < 3; ++k) {
     ray.direction[k] = d[k] / len;
-    ray.origin[k] = c.position[k] + d[k] * c.nearClip; // on the near plane
+    ray.origin[k] = Cam.position[k] + d[k] * Cam.nearClip; // on the near plane
   }
-  ray.tMax = (c.farClip - c.nearClip) * len;
+  ray.tMax = (Cam.farClip - Cam.nearClip) * len;
   return ray;
 }
+
+double PixelRays::length(int i, int j) const {
+  if (Cam.parallel) return Cam.farClip - Cam.nearClip;
+  double d[3];
+  return (Cam.farClip - Cam.nearClip) * direction(i, j, d);
+}
+
+Ray rayForPixel(const Camera& c, int i, int j) { return PixelRays(c)(i, j); }
 
 void rayLengths(const Camera& c, std::vector<float>& out) {
   const size_t n = size_t(c.width) * size_t(c.height);
@@ -64,13 +61,9 @@ void rayLengths(const Camera& c, std::vector<float>& out) {
     return;
   }
   out.resize(n); // every one written below
-  const PixelFrame fr(c);
+  const PixelRays rays(c);
   for (int j = 0; j < c.height; ++j)
-    for (int i = 0; i < c.width; ++i) {
-      double d[3];
-      out[size_t(j) * size_t(c.width) + size_t(i)] =
-          float((c.farClip - c.nearClip) * fr.direction(PixelFrame::x(c, i), PixelFrame::y(c, j), d));
-    }
+    for (int i = 0; i < c.width; ++i) out[size_t(j) * size_t(c.width) + size_t(i)] = float(rays.length(i, j));
 }
 
 Status checkCamera(const Camera& c) {
