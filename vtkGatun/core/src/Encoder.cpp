@@ -210,8 +210,8 @@ Status EncoderImpl::codeTets(std::vector<uint8_t>& out) {
     uint32_t f;
     const uint32_t tetIndex = uint32_t(Trace.size());
     FaceOutcome outc[4];
-    if (Tcb.popOpenFace(f)) {
-      const OpenFace F = Tcb.face(f);
+    OpenFace F;
+    if (Tcb.popOpenFace(f, F)) {
       auto range = Adj.find(OrigOf[F.v[0]], OrigOf[F.v[1]], OrigOf[F.v[2]]);
       const FaceRecord* hit = nullptr;
       for (auto* r = range.first; r != range.second; ++r)

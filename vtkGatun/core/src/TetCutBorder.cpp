@@ -65,11 +65,16 @@ void TetCutBorder::close(uint32_t id) {
   if (!f.queued) release(id);
 }
 
-bool TetCutBorder::popOpenFace(uint32_t& id) {
+bool TetCutBorder::popOpenFace(uint32_t& id, OpenFace& copy) {
   while (!Queue.empty()) {
     id = Queue.pop();
-    Faces[id].queued = false;
-    if (Faces[id].open) return true;
+    OpenFace& f = Faces[id];
+    if (f.open) {
+      copy = f; // read before the flag is written: see the header
+      f.queued = false;
+      return true;
+    }
+    f.queued = false;
     release(id);
   }
   return false;

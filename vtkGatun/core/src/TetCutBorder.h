@@ -61,7 +61,12 @@ public:
 
   /// Next queued face still open; false when the queue is exhausted. Closed faces met on the way
   /// are freed.
-  bool popOpenFace(uint32_t& face);
+  /// `copy` gets the face as it is before the pop (still marked queued). The caller reads
+  /// the whole face right away: read back across the pop's one-byte write to it, the load
+  /// could not be served from that store and waited for it to reach the cache (the one
+  /// instruction most of the decoder's time was sampled at beside another busy thread of the
+  /// process; alone, a decode is 1-2% faster without it).
+  bool popOpenFace(uint32_t& face, OpenFace& copy);
   const OpenFace& face(uint32_t id) const { return Faces[id]; }
 
   /// Apex candidates of `face`, best first: vertices across its edges, ordered by how many

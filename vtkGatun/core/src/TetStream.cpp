@@ -355,8 +355,8 @@ bool TetStream::Impl::finishTet(StreamTet& tet, const uint32_t c[4], const FaceL
 bool TetStream::Impl::peelStep(StreamTet& tet, bool& emitted) {
   emitted = false;
   uint32_t f, v = 0; // (every kind of apex sets v; inlining left the compiler unsure)
-  if (!Tcb.popOpenFace(f)) return seedStep(tet) && (emitted = true);
-  const OpenFace F = Tcb.face(f);
+  OpenFace F;
+  if (!Tcb.popOpenFace(f, F)) return seedStep(tet) && (emitted = true);
   if ((M.flags & kMetaTetFlags) && !TetCoder.decodeHas(TetRc)) {
     Tcb.closeTerminal(f);
     return checkCoders();
