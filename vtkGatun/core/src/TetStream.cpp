@@ -4,6 +4,7 @@
 #include "gatun/TetStream.h"
 
 #include "Limits.h"
+#include "ParallelFor.h"
 #include "StatsReport.h"
 #include "TetGeometry.h"
 #include "TetStreamImpl.h"
@@ -107,26 +108,42 @@ Status TetStream::Impl::locateSections(const std::vector<SectionView>& sections,
   TupleRc.reset(tuples->data, tuples->size);
   if (porder) PointOrderRc.reset(porder->data, porder->size);
   if (corder) CellOrderRc.reset(corder->data, corder->size);
-  Status s = Geometry.init(*geom, M.coordinates.type, 3, M.points, M.keepOrder());
-  if (!s) return {s.code(), "geometry: " + s.message()};
+  PointArrays.resize(cfg.pointArrays.size());
+  CellArrays.resize(cfg.cellArrays.size());
+  // Every array's decoder is set up on its own: on a few threads when several sections are
+  // decompressed whole here (zstd / lzma), which is most of open()'s time, and of a frame's
+  // serial setup, for files whose arrays were best stored that way.
+  std::vector<std::function<Status()>> jobs;
+  size_t whole = 0;
+  jobs.push_back([&] {
+    const Status st = Geometry.init(*geom, M.coordinates.type, 3, M.points, M.keepOrder());
+    return st ? st : Status(st.code(), "geometry: " + st.message());
+  });
+  whole += geom->method != Method::RangeCoded ? 1 : 0;
+  for (size_t i = 0; i < cfg.pointArrays.size(); ++i) {
+    const int id = cfg.pointArrays[i];
+    if (!parr[id]) return {StatusCode::Corrupt, "point array section '" + M.pointArrays[id].name + "' is missing"};
+    whole += parr[id]->method != Method::RangeCoded ? 1 : 0;
+    jobs.push_back([&, i, id] {
+      const auto& d = M.pointArrays[id];
+      const Status st = PointArrays[i].init(*parr[id], d.type, d.components, M.points, M.keepOrder());
+      return st ? st : Status(st.code(), "point array '" + d.name + "': " + st.message());
+    });
+  }
+  for (size_t i = 0; i < cfg.cellArrays.size(); ++i) {
+    const int id = cfg.cellArrays[i];
+    if (!carr[id]) return {StatusCode::Corrupt, "cell array section '" + M.cellArrays[id].name + "' is missing"};
+    whole += carr[id]->method != Method::RangeCoded ? 1 : 0;
+    jobs.push_back([&, i, id] {
+      const auto& d = M.cellArrays[id];
+      const Status st = CellArrays[i].init(*carr[id], d.type, d.components, M.tets, cfg.retainCellValues);
+      return st ? st : Status(st.code(), "cell array '" + d.name + "': " + st.message());
+    });
+  }
+  const Status s = parallelFor(jobs.size(), whole >= 2 ? 0u : 1u, [&](size_t j) { return jobs[j](); });
+  if (!s) return s;
   if (Geometry.predictive() && Geometry.predictor() == Predictor::LinearFit)
     return {StatusCode::Corrupt, "geometry section uses a predictor that needs its own output"};
-  PointArrays.resize(cfg.pointArrays.size());
-  for (size_t i = 0; i < cfg.pointArrays.size(); ++i) {
-    int id = cfg.pointArrays[i];
-    if (!parr[id]) return {StatusCode::Corrupt, "point array section '" + M.pointArrays[id].name + "' is missing"};
-    const auto& d = M.pointArrays[id];
-    s = PointArrays[i].init(*parr[id], d.type, d.components, M.points, M.keepOrder());
-    if (!s) return {s.code(), "point array '" + d.name + "': " + s.message()};
-  }
-  CellArrays.resize(cfg.cellArrays.size());
-  for (size_t i = 0; i < cfg.cellArrays.size(); ++i) {
-    int id = cfg.cellArrays[i];
-    if (!carr[id]) return {StatusCode::Corrupt, "cell array section '" + M.cellArrays[id].name + "' is missing"};
-    const auto& d = M.cellArrays[id];
-    s = CellArrays[i].init(*carr[id], d.type, d.components, M.tets, cfg.retainCellValues);
-    if (!s) return {s.code(), "cell array '" + d.name + "': " + s.message()};
-  }
   return Status::ok();
 }
 
