@@ -195,3 +195,33 @@ TEST(Corruption, RandomPayloadsBehindValidChecksums) {
         for (uint32_t v : m.tets) ASSERT_LT(v, m.pointCount());
     }
 }
+
+TEST(Corruption, DamagedWholeSectionsAreNamedWhenSetUpTogether) {
+  // Sections decompressed whole at open (zstd / lzma / stored) are set up on several threads
+  // when there are two or more: damage to any one of them must still fail the decode with
+  // that section's own name, and the others' decoders must not mask it.
+  std::vector<uint8_t> b = sampleFile(true, true);
+  const auto es = entries(b);
+  std::vector<size_t> whole;
+  for (size_t i = 0; i < es.size(); ++i) {
+    const uint8_t method = b[24 + 32 * i + 1];
+    if ((es[i].kind == 4 || es[i].kind == 5 || es[i].kind == 6) && method != 0 && method != 3 && es[i].size > 8)
+      whole.push_back(i);
+  }
+  ASSERT_GE(whole.size(), 2u) << "the sample should have several compressed array sections";
+  Mesh ref;
+  ASSERT_TRUE(decode(b.data(), b.size(), ref).isOk());
+  for (size_t i : whole) {
+    std::vector<uint8_t> t = b;
+    // Its stream's magic number gone (zstd's frame, lzma's .xz header): no decoder takes it.
+    // (Damage within a stored block would decode, to other values: the checksums catch that.)
+    std::memset(&t[es[i].offset], 0, 4);
+    fixChecksums(t);
+    const Status s = tryDecode(t);
+    ASSERT_FALSE(s.isOk()) << "section " << i;
+    const std::string& msg = s.message();
+    const bool named = es[i].kind == 4 ? msg.find("geometry") != std::string::npos
+                                       : msg.find("array '") != std::string::npos;
+    EXPECT_TRUE(named) << "section " << i << " (kind " << int(es[i].kind) << "): " << msg;
+  }
+}
