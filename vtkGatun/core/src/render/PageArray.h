@@ -14,22 +14,49 @@
 
 namespace gatun {
 
-/// Raw pages: n bytes rounded up to the page size; huge pages are asked for from 2 MiB on (fewer
-/// page faults on the first touch). `populate`: made resident at once, in one call, for memory
-/// that will all be written (a page fault costs several microseconds in a virtual machine).
-/// Throws std::bad_alloc when the system has none.
+/// Huge pages are asked for from this size on.
+constexpr size_t kHugePageBytes = size_t(2) << 20;
+
+/// The length of the mapping mapPages() makes for `bytes`: whole huge pages from their size on.
+inline size_t mappedLength(size_t bytes) {
+  return bytes < kHugePageBytes ? bytes : (bytes + kHugePageBytes - 1) & ~(kHugePageBytes - 1);
+}
+
+/// Raw pages: n bytes rounded up to the page size; from 2 MiB on, whole huge pages on a 2 MiB
+/// boundary, asked for as such. The first touch of a 4 KiB page costs a page fault of about
+/// 9 us in the virtual machines this was measured on (a 2 MiB page, 0.3 ms: 0.15 us per 4 KiB),
+/// and the kernel gives huge pages only to whole aligned 2 MiB ranges, which a mapping of any
+/// other length or start mostly is not: a frame of the 1.08M grid at 512^2 took 3,800 page
+/// faults with the mappings as they came, 1,770 aligned (its time moved within the noise, by
+/// 0.5%; the peak resident set by 1 MiB). Untouched pages cost nothing. `populate`: made
+/// resident at once, for memory that will all be written. Throws std::bad_alloc when the
+/// system has none.
 inline void* mapPages(size_t bytes, bool populate = false) {
-  const int flags = MAP_PRIVATE | MAP_ANONYMOUS | (populate ? MAP_POPULATE : 0);
-  void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, flags, -1, 0);
-  if (p == MAP_FAILED) throw std::bad_alloc();
+  const int flags = MAP_PRIVATE | MAP_ANONYMOUS;
+  if (bytes < kHugePageBytes) {
+    void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, flags | (populate ? MAP_POPULATE : 0), -1, 0);
+    if (p == MAP_FAILED) throw std::bad_alloc();
+    return p;
+  }
+  if (bytes > SIZE_MAX / 2) throw std::bad_alloc(); // (no rounding past the address space)
+  const size_t len = mappedLength(bytes);
+  void* raw = ::mmap(nullptr, len + kHugePageBytes, PROT_READ | PROT_WRITE, flags, -1, 0);
+  if (raw == MAP_FAILED) throw std::bad_alloc();
+  const uintptr_t r = reinterpret_cast<uintptr_t>(raw);
+  const uintptr_t a = (r + kHugePageBytes - 1) & ~uintptr_t(kHugePageBytes - 1);
+  if (a > r) ::munmap(raw, a - r); // the unaligned head and tail go back at once
+  if (r + kHugePageBytes > a) ::munmap(reinterpret_cast<void*>(a + len), r + kHugePageBytes - a);
+  void* p = reinterpret_cast<void*>(a);
 #ifdef MADV_HUGEPAGE
-  if (bytes >= (size_t(2) << 20)) ::madvise(p, bytes, MADV_HUGEPAGE);
+  ::madvise(p, len, MADV_HUGEPAGE);
 #endif
+  if (populate)
+    for (size_t off = 0; off < len; off += 4096) static_cast<volatile char*>(p)[off] = 0;
   return p;
 }
 
 inline void unmapPages(void* p, size_t bytes) {
-  if (p) ::munmap(p, bytes);
+  if (p) ::munmap(p, mappedLength(bytes));
 }
 
 /// A growable array of trivially copyable T in one mapping (zero-filled pages). Reserving is
