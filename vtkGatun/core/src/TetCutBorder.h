@@ -67,7 +67,6 @@ public:
   /// instruction most of the decoder's time was sampled at beside another busy thread of the
   /// process; alone, a decode is 1-2% faster without it).
   bool popOpenFace(uint32_t& face, OpenFace& copy);
-  const OpenFace& face(uint32_t id) const { return Faces[id]; }
 
   /// Apex candidates of `face`, best first: vertices across its edges, ordered by how many
   /// edges they are adjacent to (a vertex closing two or three faces at once is by far the most
