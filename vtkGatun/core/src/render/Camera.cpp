@@ -55,13 +55,8 @@ double PixelRays::length(int i, int j) const {
 Ray rayForPixel(const Camera& c, int i, int j) { return PixelRays(c)(i, j); }
 
 void rayLengths(const Camera& c, std::vector<float>& out) {
-  const size_t n = size_t(c.width) * size_t(c.height);
-  if (c.parallel) {
-    out.assign(n, float(c.farClip - c.nearClip));
-    return;
-  }
-  out.resize(n); // every one written below
-  const PixelRays rays(c);
+  out.resize(size_t(c.width) * size_t(c.height)); // every one written below
+  const PixelRays rays(c); // (parallel: every length is far - near, which length() gives)
   for (int j = 0; j < c.height; ++j)
     for (int i = 0; i < c.width; ++i) out[size_t(j) * size_t(c.width) + size_t(i)] = float(rays.length(i, j));
 }
