@@ -45,13 +45,18 @@ constexpr double kBoxMargin = 1e-6;
 /// The decoded batches every band reads. Whichever band runs out of batches decodes the next
 /// one itself (one at a time: the stream is sequential), unless it is a whole ring ahead of the
 /// slowest band: a slot is refilled only once every band has passed it.
+/// Batches are about 1/256 of the stream, from 1024 to 4096 tetrahedra. Between two batches it
+/// decodes, a band casts, and that evicts the decoder's tables from the caches: a decode inside
+/// a frame took 1.6 times as long as alone. Batches of 4096 instead of 1024 made frames of the
+/// 1.08M grid 4% faster for 14 MB more; on small meshes that would be much of what a frame holds.
 struct BatchRing {
-  static constexpr size_t kSlots = 16, kBatch = 1024, kAhead = 4;
+  static constexpr size_t kSlots = 16, kAhead = 4;
+  const size_t batch;
   std::mutex m;
   std::condition_variable cv;
   std::vector<std::vector<DecodedTet>> slot = std::vector<std::vector<DecodedTet>>(kSlots);
-  BatchRing() {
-    for (auto& s : slot) s.reserve(kBatch); // swapped with the decoding bands' batches
+  explicit BatchRing(uint64_t tets) : batch(size_t(std::clamp<uint64_t>(tets / 256, 1024, 4096))) {
+    for (auto& s : slot) s.reserve(batch); // swapped with the decoding bands' batches
   }
   uint64_t produced = 0;
   std::vector<uint64_t> consumed; // per band (one thread each)
@@ -326,25 +331,24 @@ void StreamingRayCaster::runSerial(TileCaster& band) {
 // tetrahedra, 0.4 of the two cores stayed idle). Here whichever band has the lighter share of
 // the current batches does the decoding, which also balances the two.
 void StreamingRayCaster::runBands(std::vector<std::unique_ptr<TileCaster>>& bands) {
-  BatchRing ring;
+  BatchRing ring(Cur->info().tets);
   ring.consumed.assign(bands.size(), 0);
   // The ring's slots, and the batch each band may be decoding.
-  RingBytes = (BatchRing::kSlots + bands.size()) * BatchRing::kBatch * sizeof(DecodedTet);
+  RingBytes = (BatchRing::kSlots + bands.size()) * ring.batch * sizeof(DecodedTet);
   // Decodes the next batch into `batch` (the ring's lock not held). False at the end.
   auto decode = [&](std::vector<DecodedTet>& batch) {
-    batch.clear();
-    DecodedTet d;
-    while (batch.size() < BatchRing::kBatch && Cur->next(d.st)) {
-      fill(d);
-      batch.push_back(d);
-    }
+    // Decoded in place: a copy of each tetrahedron into the batch was 5% of a frame.
+    batch.resize(ring.batch);
+    size_t n = 0;
+    while (n < ring.batch && Cur->next(batch[n].st)) fill(batch[n++]);
+    batch.resize(n);
     const uint64_t ws = Cur->workingSetBytes();
     if (ws > StreamBytes) StreamBytes = ws;
     return !batch.empty();
   };
   auto cast = [&](size_t b) {
     std::vector<DecodedTet> fresh;
-    fresh.reserve(BatchRing::kBatch);
+    fresh.reserve(ring.batch);
     uint64_t consumed = 0;
     std::unique_lock<std::mutex> lock(ring.m);
     while (!ring.stop) {
