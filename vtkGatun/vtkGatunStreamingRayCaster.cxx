@@ -349,6 +349,10 @@ public:
   std::vector<uint8_t> FileBytes;
   gatun::FileInfo FileInfo;
   std::string FileProblem; // "" when FileBytes/FileInfo are valid for FileKey
+  // The sections of FileBytes that every frame's stream would decompress whole again (arrays
+  // stored with zstd / lzma: a few bytes per point), kept from frame to frame; cleared whenever
+  // FileBytes change. (An encoded input has none: it is range coded only.)
+  gatun::SectionCache FileSections;
 
   // Encoded input: what it was made from.
   const void* EncodedInput = nullptr;
@@ -404,6 +408,7 @@ public:
     if (!FileKeyOf(path, key, problem))
     {
       this->FileKey.clear();
+      this->FileSections.clear();
       this->FileBytes.clear();
       return false;
     }
@@ -413,6 +418,7 @@ public:
       return problem.empty();
     }
     this->FileKey = key;
+    this->FileSections.clear();
     this->FileBytes.clear();
     this->FileBytes.shrink_to_fit();
     this->FileInfo = gatun::FileInfo();
@@ -756,6 +762,7 @@ bool vtkGatunStreamingRayCaster::PrepareFromFile(const std::string& path,
   frame.Scalar.component = 0;
   frame.Data = in.FileBytes.data();
   frame.Size = in.FileBytes.size();
+  frame.Stream.sections = &in.FileSections;
   frame.Empty = info.tets == 0;
   frame.Path = path;
   this->CompressedBytes = in.FileBytes.size();

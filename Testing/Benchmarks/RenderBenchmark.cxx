@@ -1051,13 +1051,16 @@ struct ChartPoint
 };
 
 /// One frame of the core engine streaming the .gtn bytes (what the mapper runs, without the
-/// window); the stream is opened again each time, as the mapper does every frame.
+/// window); the stream is opened again each time, as the mapper does every frame, taking the
+/// sections decompressed whole at open from `sections` (the mapper keeps one per file).
 gatun::Status EngineRender(const Subject& s, const Job& job, const gatun::RenderOptions& options,
-  const std::vector<uint8_t>& bytes, gatun::Image& image, gatun::RenderCounters* counters = nullptr)
+  const std::vector<uint8_t>& bytes, gatun::SectionCache& sections, gatun::Image& image,
+  gatun::RenderCounters* counters = nullptr)
 {
   gatun::StreamOptions so;
   so.pointArrays = { s.Array };
   so.vertexOrder = false; // as renderFile, which the mapper calls, opens it: the shape only
+  so.sections = &sections;
   gatun::TetStream stream;
   gatun::Status st = stream.open(bytes.data(), bytes.size(), so);
   if (st)
@@ -1081,10 +1084,11 @@ bool EngineFrame(const Subject& s, const Job& job, gatun::Integrator integrator,
   options.sampleDistance = step;
   options.threads = 2;
   seconds = 1e300;
+  gatun::SectionCache sections;
   for (int repeat = 0; repeat < 3; ++repeat) // best of three: the machine is shared
   {
     const auto t0 = Clock::now();
-    if (!EngineRender(s, job, options, bytes, image))
+    if (!EngineRender(s, job, options, bytes, sections, image))
     {
       return false;
     }
@@ -1371,13 +1375,14 @@ bool PrintEngineFrames(const Settings& set, const Subject& s)
             << " threads):\n";
   gatun::RenderOptions options;
   options.threads = set.EngineThreads;
+  gatun::SectionCache sections; // (frame 1 fills it, as the mapper's first frame does)
   for (int f = 0; f < set.EngineFrames; ++f)
   {
     gatun::Image image;
     gatun::RenderCounters c;
     const auto t0 = Clock::now();
     const double cpu0 = ProcessCpuSeconds();
-    if (!EngineRender(s, job, options, bytes, image, &c))
+    if (!EngineRender(s, job, options, bytes, sections, image, &c))
     {
       return false;
     }

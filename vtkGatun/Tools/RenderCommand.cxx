@@ -518,6 +518,10 @@ int gatunRender(int argc, char** argv)
   }
   gatun::StreamOptions streamOptions;
   (cell ? streamOptions.cellArrays : streamOptions.pointArrays).push_back(name);
+  // The range scan and the render both stream the file: the second takes the sections the
+  // first decompressed whole.
+  gatun::SectionCache sections;
+  streamOptions.sections = &sections;
   double range[2] = { a.range[0], a.range[1] };
   if (!a.haveRange)
   {

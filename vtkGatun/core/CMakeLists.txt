@@ -24,6 +24,7 @@ add_library(gatun_core STATIC
   src/ArrayCodec.cpp
   src/OrderCodec.cpp
   src/Encoder.cpp
+  src/SectionCache.cpp
   src/TetStream.cpp
   src/Decoder.cpp
   src/PieceSplit.cpp

@@ -150,17 +150,29 @@ Status openPredictive(const SectionView& s, RangeDecoder& rc, BitReader& raw) {
   return Status::ok();
 }
 
-Status initGeneric(const SectionView& s, size_t expected, ScalarType type, uint32_t comps, std::vector<uint8_t>& buf) {
+Status initGeneric(const SectionView& s, size_t expected, ScalarType type, uint32_t comps, SectionCache* cache,
+                   WholeSection& out) {
+  if (cache && (out = cache->impl().find(s, expected))) return Status::ok();
   const size_t width = scalarSize(type);
   const bool delta = s.method == Method::ZstdDelta || s.method == Method::LzmaDelta;
   const Method base = s.method == Method::ZstdDelta ? Method::Zstd : s.method == Method::LzmaDelta ? Method::Lzma : s.method;
   std::vector<uint8_t> shuffled;
   Status st = decompressGeneric(base, s.data, s.size, expected, shuffled);
   if (!st) return st;
-  buf.resize(expected);
-  unshuffleBytes(shuffled.data(), expected / width, width, buf.data());
-  if (delta) dispatchScalar(type, [&](auto v) { undoDeltaInPlace<decltype(v)>(buf, comps); return 0; });
+  auto buf = std::make_shared<std::vector<uint8_t>>(expected);
+  unshuffleBytes(shuffled.data(), expected / width, width, buf->data());
+  if (delta) dispatchScalar(type, [&](auto v) { undoDeltaInPlace<decltype(v)>(*buf, comps); return 0; });
+  out = std::move(buf);
+  if (cache) cache->impl().keep(s, expected, out);
   return Status::ok();
+}
+
+/// A decoder's values for the caller to keep: its own, or a copy of those it shares.
+std::vector<uint8_t> takeValues(std::vector<uint8_t>& own, WholeSection& whole) {
+  if (!whole) return std::move(own);
+  std::vector<uint8_t> out = *whole;
+  whole.reset();
+  return out;
 }
 
 } // namespace
@@ -175,11 +187,13 @@ Section encodeCellArray(const DataArray& a, const std::vector<uint32_t>& order, 
 
 // ---- point arrays -------------------------------------------------------------------------
 
-Status PointArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t comps, uint64_t points, bool originalOrder) {
+Status PointArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t comps, uint64_t points, bool originalOrder,
+                               SectionCache* cache) {
   Type = type;
   Comps = comps;
   Width = scalarSize(type);
   Buf.clear();
+  Whole.reset();
   if (s.method == Method::RangeCoded) {
     if (s.size < 1 || s.data[0] >= kPredictorCount) return {StatusCode::Corrupt, "unknown predictor in array section"};
     Predictive = true;
@@ -190,8 +204,10 @@ Status PointArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t c
   }
   Predictive = false;
   OriginalOrder = originalOrder;
-  return initGeneric(s, size_t(points) * comps * Width, type, comps, Buf);
+  return initGeneric(s, size_t(points) * comps * Width, type, comps, cache, Whole);
 }
+
+std::vector<uint8_t> PointArrayDecoder::takeBytes() { return takeValues(Buf, Whole); }
 
 template <typename T>
 void PointArrayDecoder::decodeVertexT(uint32_t d, const Stencil& st, const std::function<const double*(int)>& pos) {
@@ -213,12 +229,14 @@ void PointArrayDecoder::decodeVertex(uint32_t d, const Stencil& st, const std::f
 
 // ---- cell arrays --------------------------------------------------------------------------
 
-Status CellArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t comps, uint64_t cells, bool retainAll) {
+Status CellArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t comps, uint64_t cells, bool retainAll,
+                              SectionCache* cache) {
   Type = type;
   Comps = comps;
   Width = scalarSize(type);
   RetainAll = retainAll;
   Buf.clear();
+  Whole.reset();
   if (s.method == Method::RangeCoded) {
     if (s.size < 1 || s.data[0] != 0) return {StatusCode::Corrupt, "unknown predictor in cell array section"};
     Predictive = true;
@@ -227,8 +245,10 @@ Status CellArrayDecoder::init(const SectionView& s, ScalarType type, uint32_t co
   }
   Predictive = false;
   RetainAll = true;
-  return initGeneric(s, size_t(cells) * comps * Width, type, comps, Buf);
+  return initGeneric(s, size_t(cells) * comps * Width, type, comps, cache, Whole);
 }
+
+std::vector<uint8_t> CellArrayDecoder::takeBytes() { return takeValues(Buf, Whole); }
 
 template <typename T> void CellArrayDecoder::decodeTetT(uint64_t t) {
   // Retaining everything (full decode) or only the last tuple (streaming).
@@ -250,7 +270,7 @@ void CellArrayDecoder::decodeTet(uint64_t t) {
 
 double CellArrayDecoder::value(uint64_t t, uint32_t c) const {
   size_t idx = RetainAll ? size_t(t) : (t ? 1 : 0);
-  const uint8_t* p = Buf.data() + (idx * Comps + c) * Width;
+  const uint8_t* p = (Whole ? Whole->data() : Buf.data()) + (idx * Comps + c) * Width;
   return dispatchScalar(Type, [&](auto v) { return toDouble<decltype(v)>(p); });
 }
 

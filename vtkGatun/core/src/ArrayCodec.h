@@ -6,6 +6,7 @@
 #include "Container.h"
 #include "ResidualCoder.h"
 #include "ScalarKeys.h"
+#include "SectionCacheImpl.h"
 #include "Stencil.h"
 #include "gatun/Mesh.h"
 #include "gatun/Status.h"
@@ -41,14 +42,16 @@ Section encodeCellArray(const DataArray& a, const std::vector<uint32_t>& cellOrd
 /// all at once from a generic block at init.
 class PointArrayDecoder {
 public:
-  Status init(const SectionView& s, ScalarType type, uint32_t components, uint64_t points, bool originalOrder);
+  /// `cache` (may be null): where a generic section is looked up first, and kept.
+  Status init(const SectionView& s, ScalarType type, uint32_t components, uint64_t points, bool originalOrder,
+              SectionCache* cache = nullptr);
   /// Decode vertex `d` (== number decoded so far). pos(i) gives positions of stencil vertex i
   /// (0..3) and of the new vertex (4).
   void decodeVertex(uint32_t d, const Stencil& st, const std::function<const double*(int)>& pos);
   /// Storage index: decode id for predictive arrays, original id for generic arrays when the
   /// file keeps the original order (see inOriginalOrder()).
   double value(uint64_t storageIndex, uint32_t c) const {
-    const uint8_t* p = Buf.data() + (size_t(storageIndex) * Comps + c) * Width;
+    const uint8_t* p = (Whole ? Whole->data() : Buf.data()) + (size_t(storageIndex) * Comps + c) * Width;
     // float32 and float64 first: they are what coordinates and fields nearly always are.
     if (Type == ScalarType::Float32) return toDouble<float>(p);
     if (Type == ScalarType::Float64) return toDouble<double>(p);
@@ -58,7 +61,10 @@ public:
   bool predictive() const { return Predictive; }
   Predictor predictor() const { return Pred; }
   bool overrun() const { return Rc.overrun() || Raw.overrun(); }
-  std::vector<uint8_t>& bytes() { return Buf; }
+  /// The values (the decoder's are gone after this).
+  std::vector<uint8_t> takeBytes();
+  /// What a generic array holds (decompressed at init).
+  size_t wholeBytes() const { return Whole ? Whole->size() : 0; }
   uint32_t components() const { return Comps; }
   ScalarType type() const { return Type; }
 
@@ -72,20 +78,25 @@ private:
   RangeDecoder Rc;
   BitReader Raw;
   std::unique_ptr<ResidualModel> Model;
-  std::vector<uint8_t> Buf;
+  std::vector<uint8_t> Buf; // predictive: the values so far
+  WholeSection Whole;       // generic: every value (shared with a SectionCache)
 };
 
 /// Streaming decoder of one cell array, always in stream order (predictive: each tuple from the
 /// previous tetrahedron's; generic: decompressed at init).
 class CellArrayDecoder {
 public:
-  Status init(const SectionView& s, ScalarType type, uint32_t components, uint64_t cells, bool retainAll);
+  Status init(const SectionView& s, ScalarType type, uint32_t components, uint64_t cells, bool retainAll,
+              SectionCache* cache = nullptr);
   void decodeTet(uint64_t streamIndex);
   /// Value of tetrahedron t: any t when retained, else the last one decoded.
   double value(uint64_t streamIndex, uint32_t c) const;
   bool predictive() const { return Predictive; }
   bool overrun() const { return Rc.overrun() || Raw.overrun(); }
-  std::vector<uint8_t>& bytes() { return Buf; }
+  /// The values (the decoder's are gone after this).
+  std::vector<uint8_t> takeBytes();
+  /// What a generic array holds (decompressed at init).
+  size_t wholeBytes() const { return Whole ? Whole->size() : 0; }
 
 private:
   template <typename T> void decodeTetT(uint64_t t);
@@ -96,7 +107,8 @@ private:
   RangeDecoder Rc;
   BitReader Raw;
   std::unique_ptr<ResidualModel> Model;
-  std::vector<uint8_t> Buf;
+  std::vector<uint8_t> Buf; // predictive: the values so far
+  WholeSection Whole;       // generic: every value (shared with a SectionCache)
 };
 
 } // namespace gatun

@@ -37,8 +37,8 @@ std::vector<uint8_t> scatter(const std::vector<uint8_t>& in, const std::vector<u
 template <typename Dec>
 std::vector<uint8_t> takeValues(Dec& dec, bool keep, const std::vector<uint32_t>& order, size_t tupleBytes) {
   // Predictive arrays are in decode order; generic ones already in storage order.
-  if (dec.predictive() && keep) return scatter(dec.bytes(), order, tupleBytes);
-  return std::move(dec.bytes());
+  if (dec.predictive() && keep) return scatter(dec.takeBytes(), order, tupleBytes);
+  return dec.takeBytes();
 }
 
 void remapActive(const std::array<int32_t, kAttributeKinds>& active, const std::vector<int>& kept,
@@ -76,8 +76,8 @@ Status assemble(TetStream::Impl& s, Mesh& mesh) {
     const auto& d = M.cellArrays[s.CellArrayIds[i]];
     DataArray a = emptyArray(d);
     // Cell arrays are always in stream order.
-    a.bytes = keep ? scatter(s.CellArrays[i].bytes(), s.TetOrig, d.components * scalarSize(d.type))
-                   : std::move(s.CellArrays[i].bytes());
+    a.bytes = keep ? scatter(s.CellArrays[i].takeBytes(), s.TetOrig, d.components * scalarSize(d.type))
+                   : s.CellArrays[i].takeBytes();
     mesh.cellData.arrays.push_back(std::move(a));
   }
   remapActive(M.pointActive, s.PointArrayIds, mesh.pointData.active);

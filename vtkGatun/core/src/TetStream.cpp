@@ -116,7 +116,7 @@ Status TetStream::Impl::locateSections(const std::vector<SectionView>& sections,
   std::vector<std::function<Status()>> jobs;
   size_t whole = 0;
   jobs.push_back([&] {
-    const Status st = Geometry.init(*geom, M.coordinates.type, 3, M.points, M.keepOrder());
+    const Status st = Geometry.init(*geom, M.coordinates.type, 3, M.points, M.keepOrder(), cfg.sections);
     return st ? st : Status(st.code(), "geometry: " + st.message());
   });
   whole += geom->method != Method::RangeCoded ? 1 : 0;
@@ -126,7 +126,7 @@ Status TetStream::Impl::locateSections(const std::vector<SectionView>& sections,
     whole += parr[id]->method != Method::RangeCoded ? 1 : 0;
     jobs.push_back([&, i, id] {
       const auto& d = M.pointArrays[id];
-      const Status st = PointArrays[i].init(*parr[id], d.type, d.components, M.points, M.keepOrder());
+      const Status st = PointArrays[i].init(*parr[id], d.type, d.components, M.points, M.keepOrder(), cfg.sections);
       return st ? st : Status(st.code(), "point array '" + d.name + "': " + st.message());
     });
   }
@@ -136,7 +136,7 @@ Status TetStream::Impl::locateSections(const std::vector<SectionView>& sections,
     whole += carr[id]->method != Method::RangeCoded ? 1 : 0;
     jobs.push_back([&, i, id] {
       const auto& d = M.cellArrays[id];
-      const Status st = CellArrays[i].init(*carr[id], d.type, d.components, M.tets, cfg.retainCellValues);
+      const Status st = CellArrays[i].init(*carr[id], d.type, d.components, M.tets, cfg.retainCellValues, cfg.sections);
       return st ? st : Status(st.code(), "cell array '" + d.name + "': " + st.message());
     });
   }
@@ -470,8 +470,11 @@ bool TetStream::Impl::next(StreamTet& tet) {
 }
 
 uint64_t TetStream::Impl::workingSetBytes() const {
-  uint64_t b = Geometry.predictive() ? uint64_t(VertexCount) * 3 * scalarSize(M.coordinates.type) : 0;
-  for (const auto& a : PointArrays) b += a.predictive() ? uint64_t(VertexCount) * a.components() * scalarSize(a.type()) : 0;
+  // Generic arrays whole (also when a SectionCache holds them: the stream needs them).
+  uint64_t b = Geometry.predictive() ? uint64_t(VertexCount) * 3 * scalarSize(M.coordinates.type) : Geometry.wholeBytes();
+  for (const auto& a : PointArrays)
+    b += a.predictive() ? uint64_t(VertexCount) * a.components() * scalarSize(a.type()) : a.wholeBytes();
+  for (const auto& a : CellArrays) b += a.wholeBytes();
   b += OrigOf.capacity() * 4 + Boundary.capacity() * 4;
   return b + Tcb.workingSetBytes() + Scb.workingSetBytes();
 }
@@ -487,6 +490,7 @@ Status TetStream::open(const uint8_t* data, size_t size, const StreamOptions& op
   cfg.pointNames = options.pointArrays;
   cfg.cellNames = options.cellArrays;
   cfg.vertexOrder = options.vertexOrder;
+  cfg.sections = options.sections;
   return P->open(data, size, cfg);
 }
 

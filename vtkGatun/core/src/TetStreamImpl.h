@@ -23,6 +23,7 @@ struct StreamConfig {
   bool retainTets = false;       // full decode: keep tuples and original cell ids
   bool vertexOrder = true;       // decode each tetrahedron's vertex order (StreamOptions)
   bool verifyChecksums = true;
+  SectionCache* sections = nullptr; // StreamOptions::sections
 };
 
 /// Container + metadata + the FileInfo summary (readInfo() and TetStream::open()).

@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 add_executable(gatun_core_tests
   TestMeshes.cpp
   CodecRoundTripTest.cpp
+  SectionCacheTest.cpp
   CorruptionTest.cpp
   PiecesTest.cpp
   PieceRenderTest.cpp

@@ -39,6 +39,32 @@ struct StreamTet {
   FaceLink face[4];
 };
 
+/// The sections a stream decompresses whole when it opens (arrays stored with zstd or lzma, a
+/// few bytes per point), kept for the streams of the same file opened after it: a renderer's
+/// next frame, the next slab of a frame. Those open without decompressing them again, which was
+/// most of what opening cost (40 ms of a 0.9 s frame on a 1.08M-tetrahedron file). A section is
+/// known by where its bytes are, their length, the section table's CRC of them and its method,
+/// so a cache must only outlive the file bytes it was used with if it is cleared first.
+/// Streams share what it holds, read-only; several streams may use it at once.
+class SectionCache {
+public:
+  /// Keeps sections while they total at most `maxBytes` (the ones beyond are decompressed for
+  /// their stream and not kept).
+  explicit SectionCache(uint64_t maxBytes = uint64_t(256) << 20);
+  ~SectionCache();
+  SectionCache(const SectionCache&) = delete;
+  SectionCache& operator=(const SectionCache&) = delete;
+  /// Decompressed bytes held.
+  uint64_t bytes() const;
+  void clear();
+
+  class Impl; // (the decoding side's: SectionCacheImpl.h)
+  Impl& impl() const { return *P; }
+
+private:
+  std::unique_ptr<Impl> P;
+};
+
 struct StreamOptions {
   /// Point / cell arrays to decode alongside the tetrahedra, by name (empty: none).
   std::vector<std::string> pointArrays, cellArrays;
@@ -47,6 +73,8 @@ struct StreamOptions {
   /// either way), and that section of the file is not decoded at all: for consumers that need
   /// only the shape, such as the ray caster.
   bool vertexOrder = true;
+  /// Where to find (and keep) the sections decompressed whole at open; null: decompress them.
+  SectionCache* sections = nullptr;
 };
 
 /// A streaming decoder. The byte buffer given to open() must outlive the stream.

@@ -140,6 +140,11 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
   // The caster needs the tetrahedra's shape only, not their vertices' original order.
   StreamOptions shape = arrays;
   shape.vertexOrder = false;
+  // The slabs of a frame too large for one pass open a piece's stream once each: without the
+  // caller's cache (which keeps them from frame to frame), one for the piece, so that only the
+  // first pass decompresses its whole sections.
+  SectionCache pieceSections;
+  if (!shape.sections) shape.sections = &pieceSections;
   FileRenderCounters total;
   total.pieces = uint32_t(order.size());
   image.width = camera.width;
@@ -175,6 +180,7 @@ Status renderFile(const uint8_t* data, size_t size, const StreamOptions& arrays,
     };
     if (st) st = renderStream(*stream, reopen, scalar, camera, tf, ro, piece, &c);
     stream.reset(); // the decoder's tables, before the next piece's
+    pieceSections.clear();
     // Their pages go back to the system only when another piece follows: after the last one
     // the heap keeps them for the next frame, which would fault them in again (0.1 s of a 1.4 s
     // frame at 512^2 on 1.08M tetrahedra; the resident set stays flat over frames).
