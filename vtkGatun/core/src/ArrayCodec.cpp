@@ -152,7 +152,8 @@ Status openPredictive(const SectionView& s, RangeDecoder& rc, BitReader& raw) {
 
 Status initGeneric(const SectionView& s, size_t expected, ScalarType type, uint32_t comps, SectionCache* cache,
                    WholeSection& out) {
-  if (cache && (out = cache->impl().find(s, expected))) return Status::ok();
+  const WholeKey key(s, expected, type, comps);
+  if (cache && (out = cache->impl().find(key))) return Status::ok();
   const size_t width = scalarSize(type);
   const bool delta = s.method == Method::ZstdDelta || s.method == Method::LzmaDelta;
   const Method base = s.method == Method::ZstdDelta ? Method::Zstd : s.method == Method::LzmaDelta ? Method::Lzma : s.method;
@@ -163,7 +164,7 @@ Status initGeneric(const SectionView& s, size_t expected, ScalarType type, uint3
   unshuffleBytes(shuffled.data(), expected / width, width, buf->data());
   if (delta) dispatchScalar(type, [&](auto v) { undoDeltaInPlace<decltype(v)>(*buf, comps); return 0; });
   out = std::move(buf);
-  if (cache) cache->impl().keep(s, expected, out);
+  if (cache) cache->impl().keep(key, out);
   return Status::ok();
 }
 

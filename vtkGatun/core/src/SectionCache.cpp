@@ -7,20 +7,20 @@ SectionCache::~SectionCache() = default;
 uint64_t SectionCache::bytes() const { return P->bytes(); }
 void SectionCache::clear() { P->clear(); }
 
-WholeSection SectionCache::Impl::find(const SectionView& s, size_t expected) const {
+WholeSection SectionCache::Impl::find(const WholeKey& key) const {
   std::lock_guard<std::mutex> lock(M);
-  for (const Entry& e : Entries)
-    if (e.matches(s, expected)) return e.values;
+  for (const auto& e : Entries)
+    if (e.first == key) return e.second;
   return nullptr;
 }
 
-void SectionCache::Impl::keep(const SectionView& s, size_t expected, WholeSection values) {
+void SectionCache::Impl::keep(const WholeKey& key, WholeSection values) {
   std::lock_guard<std::mutex> lock(M);
-  for (const Entry& e : Entries)
-    if (e.matches(s, expected)) return; // another stream kept it first
+  for (const auto& e : Entries)
+    if (e.first == key) return; // another stream kept it first
   if (Bytes + values->size() > MaxBytes) return;
   Bytes += values->size();
-  Entries.push_back(Entry{s.data, s.size, expected, s.crc, s.method, std::move(values)});
+  Entries.emplace_back(key, std::move(values));
 }
 
 uint64_t SectionCache::Impl::bytes() const {
