@@ -1139,6 +1139,48 @@ int CheckFile()
   Check(fromFile->ComputeScalarRange(pointRange) == 1 && std::abs(pointRange[0] - grid->GetPointData()->GetScalars()->GetRange()[0]) < 1e-6 &&
       std::abs(pointRange[1] - grid->GetPointData()->GetScalars()->GetRange()[1]) < 1e-6,
     "ComputeScalarRange of the default point array equals the grid's range");
+
+  // The file rewritten in place between two frames, with the point scalars reversed over their
+  // range: the next frame streams the new file, not the arrays the mapper kept decompressed
+  // from the old one (gatun::SectionCache).
+  scene.Window->Render();
+  const RGBImage before = Capture(scene.Window);
+  vtkNew<vtkUnstructuredGrid> other;
+  other->DeepCopy(grid);
+  vtkDataArray* reversed = other->GetPointData()->GetScalars();
+  const double lo = reversed->GetRange()[0], hi = reversed->GetRange()[1];
+  for (vtkIdType i = 0; i < reversed->GetNumberOfTuples(); ++i)
+  {
+    reversed->SetTuple1(i, lo + hi - reversed->GetTuple1(i));
+  }
+  reversed->Modified();
+  Check(WriteGtn(other, gtn), "rewrite " + gtn);
+  gatun::FileInfo info;
+  const std::vector<uint8_t> rewritten = ReadBytes(gtn);
+  Check(gatun::readInfo(rewritten.data(), rewritten.size(), info).isOk(), "read the rewritten header");
+  bool whole = false; // the scalars decompressed whole at open: what the mapper keeps
+  for (const gatun::SectionSize& section : info.sections)
+  {
+    const bool generic = section.method.find("lzma") != std::string::npos ||
+      section.method.find("zstd") != std::string::npos;
+    whole = whole || (generic && section.name == std::string("point:") + reversed->GetName());
+  }
+  Check(whole, "the rewritten scalars are stored with lzma or zstd (else the check tests nothing)");
+  const int reads = fromFile->GetNumberOfFileReads();
+  scene.Window->Render();
+  const RGBImage after = Capture(scene.Window);
+  vtkNew<vtkGatunStreamingRayCaster> fromOther;
+  fromOther->SetInputData(other);
+  scene.Volume->SetMapper(fromOther);
+  scene.Window->Render();
+  const RGBImage otherReference = Capture(scene.Window);
+  scene.Volume->SetMapper(fromFile);
+  const Difference dn = Compare(otherReference, after, 1), changed = Compare(before, after, 1);
+  std::cout << "  file rewritten between frames: max " << dn.Max << "/255 against the new grid, "
+            << changed.Over << " channels changed\n";
+  Check(fromFile->GetNumberOfFileReads() == reads + 1, "the rewritten file was read again");
+  Check(changed.Over > 1000, "the rewritten file's image differs from the old one's");
+  Check(dn.Max <= 1, "the frame after the rewrite shows the new file (within 1/255 of its grid)");
   return CheckFailures() ? 1 : 0;
 }
 
