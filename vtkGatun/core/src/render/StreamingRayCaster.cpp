@@ -46,11 +46,13 @@ constexpr double kBoxMargin = 1e-6;
 /// one itself (one at a time: the stream is sequential), unless it is a whole ring ahead of the
 /// slowest band: a slot is refilled only once every band has passed it.
 /// Batches are about 1/256 of the stream, from 1024 to 4096 tetrahedra. Between two batches it
-/// decodes, a band casts, and that evicts the decoder's tables from the caches: a decode inside
-/// a frame took 1.6 times as long as alone. Batches of 4096 instead of 1024 made frames of the
-/// 1.08M grid 4% faster for 14 MB more; on small meshes that would be much of what a frame holds.
+/// decodes, a band casts, and that evicts the decoder's tables from the caches: decoding and
+/// classifying inside a frame take 1.6-1.8 times as long as with the casting switched off.
+/// 8 slots of 4096 instead of 16 of 1024 made frames of the 1.08M grid 4% faster for 6 MiB
+/// more (16 of 4096 were no faster, 6 slower); small meshes keep batches of 1024, which would
+/// otherwise be much of what a frame holds.
 struct BatchRing {
-  static constexpr size_t kSlots = 16, kAhead = 4;
+  static constexpr size_t kSlots = 8, kAhead = 4;
   const size_t batch;
   std::mutex m;
   std::condition_variable cv;
