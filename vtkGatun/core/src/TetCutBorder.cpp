@@ -137,18 +137,8 @@ void TetCutBorder::faceCandidates(uint32_t face, std::vector<Candidate>& out) {
   }
   ScannedFace = face;
   ScannedCount = n;
-  // Copied and sorted in one pass (the same stable order as sortByScore): a handful of
-  // candidates, for which assign()'s call to memmove was 6% of a decode.
-  out.resize(n);
-  Candidate* o = out.data();
-  for (size_t i = 0; i < n; ++i) {
-    size_t j = i;
-    while (j > 0 && o[j - 1].score < c[i].score) {
-      o[j] = o[j - 1];
-      --j;
-    }
-    o[j] = c[i];
-  }
+  out.assign(c, c + n);
+  sortByScore(out);
 }
 
 void TetCutBorder::knownFaces(uint32_t face, uint32_t apex, uint32_t found[3]) const {
