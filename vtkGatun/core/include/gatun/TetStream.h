@@ -43,8 +43,9 @@ struct StreamTet {
 /// few bytes per point), kept for the streams of the same file opened after it: a renderer's
 /// next frame, the next slab of a frame. Those open without decompressing them again, which was
 /// most of what opening cost (40 ms of a 0.9 s frame on a 1.08M-tetrahedron file). A section is
-/// known by where its bytes are, their length, the section table's CRC of them and its method,
-/// so a cache must only outlive the file bytes it was used with if it is cleared first.
+/// known by where its bytes are, their length, the section table's CRC of them, its method and
+/// the type and components the metadata gives it, so a cache must only outlive the file bytes
+/// it was used with if it is cleared first.
 /// Streams share what it holds, read-only; several streams may use it at once.
 class SectionCache {
 public:
