@@ -60,6 +60,30 @@ TEST(Optics, MeanTransmittanceAtTheEdgesOfTheMiddlePolynomial) {
     }
 }
 
+TEST(Optics, MeanTransmittanceAtTheEdgesOfTheWidePolynomial) {
+  // Both depths up to 1 take the wider polynomial (its truncation is worst where the mean depth
+  // is 1 or the depths differ by 1); just above, a series in the moments or the closed forms.
+  // Quadrature to rounding on either side of the edge, and at random points inside.
+  const double up = std::nextafter(1.0, 2.0), down = std::nextafter(1.0, 0.0);
+  std::vector<std::pair<double, double>> cases;
+  for (double edge : {down, 1.0, up})
+    for (double other : {0.0, 1e-9, 0.02, 0.5, 0.9, down, 1.0, up}) {
+      cases.push_back({edge, other});
+      cases.push_back({other, edge});
+    }
+  uint64_t x = 88172645463325252ull; // xorshift: the same points every run
+  auto uniform = [&] {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    return double(x >> 11) * 0x1.0p-53;
+  };
+  for (int i = 0; i < 200; ++i) cases.push_back({uniform(), uniform()});
+  for (const auto& [D, E] : cases) {
+    if (std::max(D, E) < 0.02) continue;
+    const double ref = double(psiBrute(D, E));
+    EXPECT_NEAR(meanTransmittance(D, E), ref, 4e-15 * ref) << "D=" << D << " E=" << E;
+  }
+}
+
 TEST(Optics, OpacityOfAPieceToRounding) {
   // A piece's opacity is 1 - exp(-L (tau_f + tau_b) / 2): below a depth of 0.02 from a Taylor
   // polynomial, above from expm1; on both sides of the switch it must be expm1 to rounding,
@@ -246,12 +270,16 @@ TEST(Optics, IntervalOfManyNodesMatchesTheDefinition) {
     return int(std::upper_bound(x.begin(), x.end(), s) - x.begin());
   };
   std::vector<std::vector<double>> sets;
-  std::vector<double> uniform, clustered, offset, nine;
+  std::vector<double> uniform, clustered, offset, nine, huge, tiny;
   for (int i = 0; i < 51; ++i) uniform.push_back(37.35 + 4.79 * i);
   for (int i = 0; i < 40; ++i) clustered.push_back(i < 30 ? 1e-6 * i : 1.0 + i);
   for (int i = 0; i < 20; ++i) offset.push_back(1e9 + 1e-6 * i * i);
   for (int i = 0; i < 9; ++i) nine.push_back(i * 0.125);
-  for (const auto& x : {uniform, clustered, offset, nine}) {
+  // A range that overflows a double, and one of a few denormals (their buckets' scale would
+  // overflow): every scalar then lands in one bucket, found by the scan alone.
+  for (int i = 0; i < 12; ++i) huge.push_back((i - 5.5) * 2.7e307);
+  for (int i = 0; i < 12; ++i) tiny.push_back(i * 5e-324);
+  for (const auto& x : {uniform, clustered, offset, nine, huge, tiny}) {
     TransferFunction tf;
     tf.colorX = x;
     tf.colorRGB.assign(x.size(), {0.5, 0.5, 0.5});

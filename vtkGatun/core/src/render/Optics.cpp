@@ -58,33 +58,34 @@ void moments(double b, int K, double* m) {
   }
 }
 
+/// The series of detail::middleSeries() (Optics.h) to more terms, for g1 <= 1 and |a| <= 1/2
+/// (|X| <= 1/8, Y <= 1/4), i.e. both depths up to 1: the terms left out add up to under
+/// 1.3e-18, and S >= exp(-5/8) there. Degree kWideDegree[l] in X at Y^l.
+constexpr int kWideL = 8, kWideDegree[kWideL] = {10, 10, 9, 8, 6, 5, 3, 1};
+constexpr detail::CoshSeries<kWideL, 11> kWide;
+
+template <int l, int m = 0> double wideRow(double X) {
+  if constexpr (m == kWideDegree[l]) return kWide.c[l][m];
+  else return kWide.c[l][m] + X * wideRow<l, m + 1>(X);
+}
+
+/// Rows l on, Horner in Y (the rows do not depend on one another).
+template <int l = 0> double wideSeries(double X, double Y) {
+  if constexpr (l == kWideL - 1) return wideRow<l>(X);
+  else return wideRow<l>(X) + Y * wideSeries<l + 1>(X, Y);
+}
+
 } // namespace
 
 double meanTransmittanceFar(double D, double E) {
   const double a = 0.5 * (E - D);
   if (std::max(D, E) <= 1.0) {
-    // Moderate depths beyond the middle polynomial's (Optics.h): about the middle, u = 1/2 + v,
-    // D u + a u^2 = g0 + g1 v + a v^2, and exp(-(g1 v + a v^2)) = sum_n c_n v^n with
-    // (n + 1) c_(n+1) = -(g1 c_n + 2 a c_(n-1)); the odd powers integrate to 0 over |v| <= 1/2,
-    // v^n to 2^-n / (n + 1). Here |g1| <= 1 and |a| <= 1/2, so the terms fall like 0.75^n / n!:
-    // 20 of them leave less than 1e-18. One exponential instead of a quadrature's six.
-    // In the scaled coefficients b_n = c_n 2^-n: (n + 1) b_(n+1) = -(h1 b_n + h2 b_(n-1)) with
-    // h1 = g1 / 2, h2 = a / 2, and the integral is sum over even n of b_n / (n + 1).
-    static const struct Reciprocals {
-      double r[22];
-      Reciprocals() { for (int n = 0; n < 22; ++n) r[n] = 1.0 / (n + 1); }
-    } kInv;
-    const double g0 = 0.5 * D + 0.25 * a, h1 = 0.5 * (D + a), h2 = 0.5 * a;
-    double bPrev = 1, b = -h1, sum = 1; // b_(n-1), b_n
-    for (int n = 1; n < 20; n += 2) {
-      const double b2 = -(h1 * b + h2 * bPrev) * kInv.r[n];      // b_(n+1), even
-      const double b3 = -(h1 * b2 + h2 * b) * kInv.r[n + 1];     // b_(n+2), odd
-      sum += b2 * kInv.r[n + 1];
-      bPrev = b2;
-      b = b3;
-      if (std::abs(b2) + std::abs(b3) < 1e-18) break;
-    }
-    return std::exp(-g0) * sum;
+    // Moderate depths beyond the middle polynomial's (Optics.h): the same series about the
+    // middle of the piece, to more terms. It replaced a recurrence in the series' coefficients,
+    // (n + 1) c_(n+1) = -(g1 c_n + 2 a c_(n-1)), up to 20 dependent steps of a multiply-add
+    // each: 16% of a 1280x1024 render of a 40,000-tetrahedron grid, whose pieces are long.
+    const double g1 = 0.5 * (D + E);
+    return std::exp(-(0.5 * D + 0.25 * a)) * wideSeries(-0.25 * a, 0.25 * g1 * g1);
   }
   if (std::abs(a) < 0.05) {
     // exp(-a u^2) = sum_n (-a)^n u^(2n) / n!, with only as many terms as |a| needs for 1e-13.
@@ -116,6 +117,15 @@ LinearTransferFunction::LinearTransferFunction(const TransferFunction& tf) {
   for (int i = 0; i < kFewNodes; ++i)
     Few[i] = size_t(i) < Nodes.size() ? Nodes[size_t(i)] : std::numeric_limits<double>::quiet_NaN();
   if (Nodes.empty()) Few[0] = std::numeric_limits<double>::infinity(); // every s in interval 0
+  if (Nodes.size() > kFewNodes) {
+    const size_t buckets = 4 * Nodes.size();
+    const double scale = double(buckets) / (Nodes.back() - Nodes.front());
+    BucketScale = std::isfinite(scale) ? scale : 0.0; // a range that overflows, or too narrow
+    BucketStart.assign(buckets, 0);
+    for (double x : Nodes)
+      if (const size_t b = bucketOf(x); b + 1 < buckets) ++BucketStart[b + 1];
+    for (size_t b = 1; b < buckets; ++b) BucketStart[b] += BucketStart[b - 1];
+  }
   // Interval k runs from node k - 1 to node k; both functions are linear on each, constant on
   // the two unbounded ones. Values and slopes come from the functions themselves.
   const size_t n = Nodes.size();
@@ -135,10 +145,22 @@ LinearTransferFunction::LinearTransferFunction(const TransferFunction& tf) {
   }
 }
 
+/// A scalar's bucket: rounded subtraction and multiplication are monotone, so a node in an
+/// earlier bucket than s is below s, one in a later bucket above it, whatever the rounding.
+size_t LinearTransferFunction::bucketOf(double s) const {
+  const double b = (s - Nodes.front()) * BucketScale;
+  const size_t last = BucketStart.size() - 1;
+  return b < double(last) ? size_t(b) : last; // (b >= 0 here)
+}
+
 int LinearTransferFunction::intervalOfMany(double s) const {
   if (!(s > Nodes.front())) return 0; // also NaN
   if (s >= Nodes.back()) return int(Nodes.size());
-  return int(std::upper_bound(Nodes.begin(), Nodes.end(), s) - Nodes.begin());
+  // The nodes before s's bucket are all below s; those of its own bucket are counted (the scan
+  // stops at the last node at the latest, which is above s).
+  size_t k = BucketStart[bucketOf(s)];
+  while (Nodes[k] <= s) ++k;
+  return int(k);
 }
 
 Rgba integrateAcrossNodes(const LinearTransferFunction& tf, double s0, double s1, double L, int k0, int k1) {

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace gatun {
@@ -62,10 +64,17 @@ private:
     double tau, dTau;       // attenuation (opacity / unit distance) and its slope
   };
   int intervalOfMany(double s) const;
+  size_t bucketOf(double s) const;
   static constexpr int kFewNodes = 8;
   std::vector<double> Nodes;
   double Few[kFewNodes];      // the nodes, when so few, padded with NaN (and +inf when none)
   std::vector<Linear> Pieces; // one per interval
+  /// Many nodes: equal buckets of the scalar range, four per node, each with the number of
+  /// nodes in the buckets before it, so that finding an interval is a lookup and a short scan.
+  /// A binary search among ParaView's 51 colour nodes was 6% of a render there, and it runs for
+  /// both ends of every piece and for every part of one that crosses nodes.
+  std::vector<uint32_t> BucketStart;
+  double BucketScale = 0; // buckets per unit of the scalar (0: one bucket)
 };
 
 /// Exact piece from s0 (at the front) to s1 (at the back), length L.
@@ -92,18 +101,16 @@ inline double oneMinusExp(double x) {
   return x * (1 - x * 0.5 * (1 - x * k3 * (1 - x * 0.25 * (1 - x * k5 * (1 - x * k6 * (1 - x * k7))))));
 }
 
-/// S = int_{-1/2}^{1/2} exp(-(g1 v + a v^2)) dv for g1 <= 1/4, |a| <= 1/8, where Psi =
-/// exp(-g0) S (see meanTransmittance). The odd part of exp(-g1 v) integrates to 0, so
+/// S = int_{-1/2}^{1/2} exp(-(g1 v + a v^2)) dv, where Psi = exp(-g0) S (see
+/// meanTransmittance). The odd part of exp(-g1 v) integrates to 0, so
 ///   S = int exp(-a v^2) cosh(g1 v) dv = sum_(l,m) X^m Y^l / (m! (2l)! (2(m + l) + 1))
 /// with X = -a/4, Y = g1^2/4: a fixed polynomial, with no chain of dependent steps as long as
-/// the recurrence's (|X| <= 1/32 and Y <= 1/64 here: each term left out is under 1.5e-17;
-/// degree kMiddleDegree[l] in X at Y^l).
-constexpr int kMiddleL = 6, kMiddleDegree[kMiddleL] = {7, 6, 5, 3, 2, 0};
-struct MiddleCoefficients {
-  double c[kMiddleL][8] = {}; // 1 / (m! (2l)! (2(m + l) + 1))
-  constexpr MiddleCoefficients() {
-    for (int l = 0; l < kMiddleL; ++l)
-      for (int m = 0; m < 8; ++m) {
+/// a recurrence's. The coefficients of rows l < Rows, powers m < Cols:
+template <int Rows, int Cols> struct CoshSeries {
+  double c[Rows][Cols] = {};
+  constexpr CoshSeries() {
+    for (int l = 0; l < Rows; ++l)
+      for (int m = 0; m < Cols; ++m) {
         double d = 2.0 * (m + l) + 1;
         for (int k = 2; k <= m; ++k) d *= k;
         for (int k = 2; k <= 2 * l; ++k) d *= k;
@@ -111,7 +118,10 @@ struct MiddleCoefficients {
       }
   }
 };
-constexpr MiddleCoefficients kMiddle;
+/// For g1 <= 1/4, |a| <= 1/8 (|X| <= 1/32 and Y <= 1/64): each term left out is under 1.5e-17;
+/// degree kMiddleDegree[l] in X at Y^l. (Wider depths: Optics.cpp.)
+constexpr int kMiddleL = 6, kMiddleDegree[kMiddleL] = {7, 6, 5, 3, 2, 0};
+constexpr CoshSeries<kMiddleL, 8> kMiddle;
 
 /// Horner in X of row l, from degree m up (unrolled: the compiler kept the loops).
 template <int l, int m = 0> inline double middleRow(double X) {
