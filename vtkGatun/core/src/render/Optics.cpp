@@ -83,7 +83,7 @@ double meanTransmittanceFar(double D, double E) {
     // Moderate depths beyond the middle polynomial's (Optics.h): the same series about the
     // middle of the piece, to more terms. It replaced a recurrence in the series' coefficients,
     // (n + 1) c_(n+1) = -(g1 c_n + 2 a c_(n-1)), up to 20 dependent steps of a multiply-add
-    // each: 16% of a 1280x1024 render of a 40,000-tetrahedron grid, whose pieces are long.
+    // each: 16% of `gatun render` of a 40,000-tetrahedron grid at 1280x1024, whose pieces are long.
     const double g1 = 0.5 * (D + E);
     return std::exp(-(0.5 * D + 0.25 * a)) * wideSeries(-0.25 * a, 0.25 * g1 * g1);
   }
@@ -150,7 +150,8 @@ LinearTransferFunction::LinearTransferFunction(const TransferFunction& tf) {
 size_t LinearTransferFunction::bucketOf(double s) const {
   const double b = (s - Nodes.front()) * BucketScale;
   const size_t last = BucketStart.size() - 1;
-  return b < double(last) ? size_t(b) : last; // (b >= 0 here)
+  // (b >= 0 here; NaN only with an infinite node, and then for every node: all in one bucket)
+  return b < double(last) ? size_t(b) : last;
 }
 
 int LinearTransferFunction::intervalOfMany(double s) const {
