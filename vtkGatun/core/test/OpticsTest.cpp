@@ -270,7 +270,7 @@ TEST(Optics, IntervalOfManyNodesMatchesTheDefinition) {
     return int(std::upper_bound(x.begin(), x.end(), s) - x.begin());
   };
   std::vector<std::vector<double>> sets;
-  std::vector<double> uniform, clustered, offset, nine, huge, tiny;
+  std::vector<double> uniform, clustered, offset, nine, huge, tiny, fromMinusInf, toInf;
   for (int i = 0; i < 51; ++i) uniform.push_back(37.35 + 4.79 * i);
   for (int i = 0; i < 40; ++i) clustered.push_back(i < 30 ? 1e-6 * i : 1.0 + i);
   for (int i = 0; i < 20; ++i) offset.push_back(1e9 + 1e-6 * i * i);
@@ -279,7 +279,10 @@ TEST(Optics, IntervalOfManyNodesMatchesTheDefinition) {
   // overflow): every scalar then lands in one bucket, found by the scan alone.
   for (int i = 0; i < 12; ++i) huge.push_back((i - 5.5) * 2.7e307);
   for (int i = 0; i < 12; ++i) tiny.push_back(i * 5e-324);
-  for (const auto& x : {uniform, clustered, offset, nine, huge, tiny}) {
+  // Infinite end nodes (the scale is 0 then, and some buckets NaN).
+  for (int i = 0; i < 12; ++i) fromMinusInf.push_back(i == 0 ? -INFINITY : 0.5 * i);
+  for (int i = 0; i < 12; ++i) toInf.push_back(i == 11 ? INFINITY : 0.5 * i);
+  for (const auto& x : {uniform, clustered, offset, nine, huge, tiny, fromMinusInf, toInf}) {
     TransferFunction tf;
     tf.colorX = x;
     tf.colorRGB.assign(x.size(), {0.5, 0.5, 0.5});

@@ -150,7 +150,9 @@ LinearTransferFunction::LinearTransferFunction(const TransferFunction& tf) {
 size_t LinearTransferFunction::bucketOf(double s) const {
   const double b = (s - Nodes.front()) * BucketScale;
   const size_t last = BucketStart.size() - 1;
-  // (b >= 0 here; NaN only with an infinite node, and then for every node: all in one bucket)
+  // (b >= 0 here, or NaN where a node is infinite and the scale 0: with a first node at -inf
+  // every scalar lands in the last bucket, with a last one at +inf only that node does; either
+  // way the buckets keep the order of the scalars.)
   return b < double(last) ? size_t(b) : last;
 }
 
