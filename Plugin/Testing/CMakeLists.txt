@@ -56,7 +56,7 @@ if(_gatun_missing)
   set(_gatun_display_tests GatunPlugin.Pvbatch GatunPlugin.GUI)
   if(GATUN_PLUGIN_VOLUME_MAPPER)
     list(APPEND _gatun_display_tests GatunPlugin.PvbatchGatunVolume GatunPlugin.GUIGatunVolume
-      GatunPlugin.ExamplePvbatch GatunPlugin.ClientServer1 GatunPlugin.ClientServer2
+      GatunPlugin.ExamplePvbatch GatunPlugin.BenchmarkSmoke GatunPlugin.ClientServer1 GatunPlugin.ClientServer2
       GatunPlugin.ClientServer2Pieces)
   endif()
   foreach(_test IN LISTS _gatun_display_tests)
@@ -91,6 +91,14 @@ else()
         "${GATUN_PVBATCH}" "${_gatun_plugin_file}"
         "${PROJECT_SOURCE_DIR}/Examples/ParaView/render_gtn_pvbatch.py"
         "${_gatun_scratch}/example-pvbatch")
+    # The pvbatch benchmark against ParaView's own mappers, on a small mesh and image: every
+    # representation renders with its mapper and draws something (the figures are not checked).
+    add_test(NAME GatunPlugin.BenchmarkSmoke
+      COMMAND ${_gatun_x}
+        "${GATUN_PVBATCH}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/BenchmarkGatunVolume.py"
+        "${_gatun_plugin_file}" "${_gatun_scratch}/benchmark-smoke" --points 9 --sizes 120x90 --renders 2)
+    set_tests_properties(GatunPlugin.BenchmarkSmoke PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${GATUN_PARAVIEW_PYTHONPATH}" LABELS plugin TIMEOUT 300)
     # (6) Client/server: pvserver with the plugin, one process and two MPI ranks, a Python client
     # (the system Python with ParaView's modules; Debian's unpacked pvpython crashes).
     find_program(GATUN_PVSERVER NAMES pvserver HINTS "${ParaView_PREFIX_PATH}/bin"
