@@ -48,16 +48,9 @@ simple.Delete(wavelet)
 reader = simple.OpenDataFile(path)
 reader.UpdatePipeline()
 cells = reader.GetDataInformation().GetNumberOfCells()
-view = gatun_sample.black_view()
-display = simple.Show(reader, view)
-display.SetRepresentationType("Volume")
-simple.ColorBy(display, ("POINTS", "RTData"))
-display.RescaleTransferFunctionToDataRange(True, False)
-view.ResetCamera()
+# ParaView's own representation first: it sets up the colour map and opacity function all share.
+view, display = gatun_sample.show_scene(reader, "Volume")
 camera = view.GetActiveCamera()
-camera.Azimuth(30)
-camera.Elevation(20)
-view.ResetCamera()
 
 # (representation, ParaView's mapper choice, the class that must have drawn the image)
 CONFIGS = [

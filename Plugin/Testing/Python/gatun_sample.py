@@ -132,11 +132,11 @@ def black_view():
     return view
 
 
-def gatun_volume_screenshot(source, path, representation="Gatun Volume"):
+def show_scene(source, representation="Gatun Volume"):
     """Show `source` as `representation` ("Gatun Volume", or "Volume": Projected tetra) coloured
-    by RTData in a new 400x300 view on black, from an oblique camera, and return the
-    screenshot's pixels (the scene of the client/server test, rendered the same way in every
-    session). Returns (pixels, view, display)."""
+    by RTData in a new 400x300 view on black, from an oblique camera: the scene of the
+    client/server test and of the benchmark, set up the same way in every session. Returns
+    (view, display)."""
     view = black_view()
     display = simple.Show(source, view)
     display.SetRepresentationType(representation)
@@ -147,6 +147,12 @@ def gatun_volume_screenshot(source, path, representation="Gatun Volume"):
     camera.Azimuth(30)
     camera.Elevation(20)
     view.ResetCamera()
+    return view, display
+
+
+def gatun_volume_screenshot(source, path, representation="Gatun Volume"):
+    """show_scene(), and the screenshot's pixels. Returns (pixels, view, display)."""
+    view, display = show_scene(source, representation)
     return screenshot_rgb(view, path), view, display
 
 
