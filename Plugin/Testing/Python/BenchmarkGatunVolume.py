@@ -6,7 +6,7 @@ opacity and view, in one run (prints figures, asserts nothing about speed).
         [--points N] [--sizes 400x300,1280x1024] [--renders K]
 
 The mesh: a Wavelet of N^3 points (default 21: 40,000 tetrahedra), tetrahedralized and saved
-as .gtn. Each representation renders K + 1 times per size (default K = 4), the camera turned by
+as .gtn by the plugin's writer (gatun_sample.make_sample). Each representation renders K + 1 times per size (default K = 4), the camera turned by
 half a degree before each, so nothing drawn before is reused: the first render (the mesh read
 and, for ParaView's mappers, their set-up) and the median of the next K. Ratios are to Gatun
 Volume's median. The process's peak resident set is printed at the end (one process holds all
@@ -39,11 +39,7 @@ simple.LoadPlugin(args.plugin, remote=False, ns=globals())
 
 n = args.points
 path = os.path.join(args.scratch, "wavelet-%d.gtn" % n)
-wavelet = simple.Wavelet(WholeExtent=[-(n // 2), n - 1 - n // 2] * 3)
-tetrahedra = simple.Tetrahedralize(Input=wavelet)
-simple.SaveData(path, proxy=tetrahedra)
-simple.Delete(tetrahedra)
-simple.Delete(wavelet)
+gatun_sample.make_sample(path, points=n)
 
 reader = simple.OpenDataFile(path)
 reader.UpdatePipeline()

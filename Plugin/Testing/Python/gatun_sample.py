@@ -1,7 +1,7 @@
 """Test data and helpers for the plugin's pvbatch and GUI tests, made with ParaView itself.
 
 make_sample(path) writes a tetrahedralized Wavelet (21^3 points, 40000 tetrahedra, point scalar
-RTData) through the plugin's GatunWriter proxy (File > Save Data's writer factory) and returns the
+RTData; make_sample(path, points=N): N^3 points) through the plugin's GatunWriter proxy (File > Save Data's writer factory) and returns the
 source proxy it wrote. The plugin must be loaded first.
 
 screenshot_rgb(view, path) saves a 400x300 screenshot of `view` and returns its pixels as a list
@@ -22,8 +22,10 @@ EXPECTED_POINTS = 21 * 21 * 21
 EXPECTED_CELLS = 20 * 20 * 20 * 5
 
 
-def make_sample(path, pieces=1):
+def make_sample(path, pieces=1, points=None):
     wavelet = simple.Wavelet()
+    if points is not None:  # points^3 instead of the Wavelet's default 21^3
+        wavelet.WholeExtent = [-(points // 2), points - 1 - points // 2] * 3
     tetrahedra = simple.Tetrahedralize(Input=wavelet)
     tetrahedra.UpdatePipeline()
     if os.path.exists(path):
