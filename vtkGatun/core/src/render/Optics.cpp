@@ -60,19 +60,17 @@ void moments(double b, int K, double* m) {
 
 /// The series of detail::middleSeries() (Optics.h) to more terms, for g1 <= 1 and |a| <= 1/2
 /// (|X| <= 1/8, Y <= 1/4), i.e. both depths up to 1: the terms left out add up to under
-/// 1.3e-18, and S >= exp(-5/8) there. Degree kWideDegree[l] in X at Y^l.
-constexpr int kWideL = 8, kWideDegree[kWideL] = {10, 10, 9, 8, 6, 5, 3, 1};
-constexpr detail::CoshSeries<kWideL, 11> kWide;
-
-template <int l, int m = 0> double wideRow(double X) {
-  if constexpr (m == kWideDegree[l]) return kWide.c[l][m];
-  else return kWide.c[l][m] + X * wideRow<l, m + 1>(X);
-}
+/// 1.3e-18, and S >= exp(-5/8) there. Degree degree[l] in X at Y^l.
+struct WideSeriesTerms {
+  static constexpr int rows = 8, degree[rows] = {10, 10, 9, 8, 6, 5, 3, 1};
+  static constexpr detail::CoshSeries<rows, 11> coef{};
+};
 
 /// Rows l on, Horner in Y (the rows do not depend on one another).
 template <int l = 0> double wideSeries(double X, double Y) {
-  if constexpr (l == kWideL - 1) return wideRow<l>(X);
-  else return wideRow<l>(X) + Y * wideSeries<l + 1>(X, Y);
+  using S = WideSeriesTerms;
+  if constexpr (l == S::rows - 1) return detail::seriesRow<S, l>(X);
+  else return detail::seriesRow<S, l>(X) + Y * wideSeries<l + 1>(X, Y);
 }
 
 } // namespace

@@ -119,22 +119,28 @@ template <int Rows, int Cols> struct CoshSeries {
   }
 };
 /// For g1 <= 1/4, |a| <= 1/8 (|X| <= 1/32 and Y <= 1/64): each term left out is under 1.5e-17;
-/// degree kMiddleDegree[l] in X at Y^l. (Wider depths: Optics.cpp.)
-constexpr int kMiddleL = 6, kMiddleDegree[kMiddleL] = {7, 6, 5, 3, 2, 0};
-constexpr CoshSeries<kMiddleL, 8> kMiddle;
+/// degree degree[l] in X at Y^l. (Wider depths: Optics.cpp.)
+struct MiddleSeriesTerms {
+  static constexpr int rows = 6, degree[rows] = {7, 6, 5, 3, 2, 0};
+  static constexpr CoshSeries<rows, 8> coef{};
+};
 
-/// Horner in X of row l, from degree m up (unrolled: the compiler kept the loops).
-template <int l, int m = 0> inline double middleRow(double X) {
-  if constexpr (m == kMiddleDegree[l]) return kMiddle.c[l][m];
-  else return kMiddle.c[l][m] + X * middleRow<l, m + 1>(X);
+/// Horner in X of row l of the series S (its rows, degrees and coefficients), from degree m up
+/// (unrolled: the compiler kept the loops). S is a type, not a reference to a table: with a
+/// reference as the template argument the inliner's estimate of meanTransmittance() grew and
+/// integrateExact() stopped being inlined into the casting loop (frames 2% slower).
+template <typename S, int l, int m = 0> inline double seriesRow(double X) {
+  if constexpr (m == S::degree[l]) return S::coef.c[l][m];
+  else return S::coef.c[l][m] + X * seriesRow<S, l, m + 1>(X);
 }
 
 inline double middleSeries(double a, double g1) {
   const double X = -0.25 * a, Y = 0.25 * g1 * g1;
-  static_assert(kMiddleL == 6, "one row per power of Y");
+  using S = MiddleSeriesTerms;
+  static_assert(S::rows == 6, "one row per power of Y");
   // The six rows are independent of each other; then Horner in Y.
-  const double p0 = middleRow<0>(X), p1 = middleRow<1>(X), p2 = middleRow<2>(X), p3 = middleRow<3>(X),
-               p4 = middleRow<4>(X), p5 = middleRow<5>(X);
+  const double p0 = seriesRow<S, 0>(X), p1 = seriesRow<S, 1>(X), p2 = seriesRow<S, 2>(X), p3 = seriesRow<S, 3>(X),
+               p4 = seriesRow<S, 4>(X), p5 = seriesRow<S, 5>(X);
   return p0 + Y * (p1 + Y * (p2 + Y * (p3 + Y * (p4 + Y * p5))));
 }
 
