@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 using namespace gatun;
@@ -71,12 +72,9 @@ TEST(Optics, MeanTransmittanceAtTheEdgesOfTheWidePolynomial) {
       cases.push_back({edge, other});
       cases.push_back({other, edge});
     }
-  uint64_t x = 88172645463325252ull; // xorshift: the same points every run
-  auto uniform = [&] {
-    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
-    return double(x >> 11) * 0x1.0p-53;
-  };
-  for (int i = 0; i < 200; ++i) cases.push_back({uniform(), uniform()});
+  std::mt19937_64 rng(7); // (the same points every run, as the other tests' generators)
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int i = 0; i < 200; ++i) cases.push_back({uniform(rng), uniform(rng)});
   for (const auto& [D, E] : cases) {
     if (std::max(D, E) < 0.02) continue;
     const double ref = double(psiBrute(D, E));
