@@ -962,6 +962,7 @@ static std::string FrameKeyOf(const vtkGatunStreamingRayCasterFrame& frame, int 
   putValue(cam.farClip);
   putValue(cam.width);
   putValue(cam.height);
+  put(cam.windowCenter, sizeof(cam.windowCenter)); // (the tiles of a large image differ only there)
   putVector(tf.colorX);
   putVector(tf.colorRGB);
   putVector(tf.opacityX);
@@ -998,14 +999,14 @@ void vtkGatunStreamingRayCaster::RenderInternal(
     return;
   }
   vtkCamera* vcam = ren->GetActiveCamera();
+  // (The window centre is taken: VTK renders images larger than the window in tiles that way.)
   if (!in.WarnedCamera &&
-    (vcam->GetWindowCenter()[0] != 0 || vcam->GetWindowCenter()[1] != 0 ||
-      vcam->GetViewShear()[0] != 0 || vcam->GetViewShear()[1] != 0 ||
+    (vcam->GetViewShear()[0] != 0 || vcam->GetViewShear()[1] != 0 ||
       vcam->GetUseOffAxisProjection()))
   {
     in.WarnedCamera = true;
-    vtkWarningMacro("The camera's window center, view shear and off-axis projection are not "
-                    "supported and are ignored.");
+    vtkWarningMacro("The camera's view shear and off-axis projection are not supported and are "
+                    "ignored.");
   }
   // Fewer rays than pixels when asked (or when the renderer allows little time): the engine casts
   // a smaller image over the same view, drawn stretched over the viewport.
@@ -1023,6 +1024,8 @@ void vtkGatunStreamingRayCaster::RenderInternal(
   vcam->GetViewUp(cam.viewUp);
   cam.parallel = vcam->GetParallelProjection() != 0;
   cam.parallelScale = vcam->GetParallelScale();
+  cam.windowCenter[0] = vcam->GetWindowCenter()[0];
+  cam.windowCenter[1] = vcam->GetWindowCenter()[1];
   const double aspect = double(width) / double(height);
   cam.viewAngle = vcam->GetViewAngle();
   if (vcam->GetUseHorizontalViewAngle())

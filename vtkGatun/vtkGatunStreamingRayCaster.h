@@ -47,7 +47,8 @@
  * exact viewport, no stretching or filtering), blended with (GL_ONE, GL_ONE_MINUS_SRC_ALPHA).
  *
  * The volume's matrix may be any similarity transform (rotation, translation, uniform scale).
- * The camera's WindowCenter, ViewShear and off-axis projection are not supported (a warning is
+ * The camera's WindowCenter is taken (VTK and ParaView render images larger than the window
+ * in tiles that way); its ViewShear and off-axis projection are not supported (a warning is
  * given and they are ignored). BlendMode must be composite.
  *
  * Events: VolumeMapperRenderStartEvent, VolumeMapperRenderProgressEvent (call data: a double,

@@ -62,8 +62,7 @@ def drawing_mapper():
 
 
 def screenshot(width, height):
-    """The view's pixels at its own size: a larger screenshot is rendered in tiles, each a
-    shifted window of the view, which Gatun Volume does not support (Plugin/README.md)."""
+    """The view's pixels, at its own size."""
     path = os.path.join(args.scratch, "last.png")
     if os.path.exists(path):
         os.remove(path)

@@ -7,6 +7,8 @@ Checks that unstructured grids offer "Gatun Volume", that it renders with
 vtkGatunStreamingRayCaster (not a fallback mapper), that the image is not blank and that it
 matches ParaView's own "Volume" (Projected tetra) rendering of the same mesh, colour map and
 opacity: mean channel difference under 3/255 and at most 0.5% of the pixels off by more than 16;
+that a screenshot larger than the view (rendered in tiles, with camera window centres) equals
+the screenshot of a view of its size within 1/255;
 and, in the same run, with VTK's vtkUnstructuredGridVolumeRayCastMapper ("Bunyk ray cast"):
 max, mean and RMS per channel reported, bounded as drawn and after displacing the Gatun image the
 way VTK's ray cast image reaches the screen (see the bounds below and
@@ -127,6 +129,18 @@ print("Gatun Volume vs Projected tetra: %d of %d pixels lit, mean difference %.3
 print("  per channel: " + gatun_sample.describe(stats))
 assert mean < 3.0, "mean difference %.3f to Projected tetra" % mean
 assert far <= 0.005 * n, "%d pixels differ by more than 16 from Projected tetra" % far
+
+# A screenshot larger than the view is rendered in tiles, each with the camera's window centre
+# on the tile and a narrower view: put together they must be the image rendered whole (before
+# the ray caster took window centres, a 400x300 screenshot of a 120x90 view was 149 levels off).
+whole = gatun_sample.screenshot_rgb(view, os.path.join(scratch, "gatun-volume-whole.png"))
+view.ViewSize = [200, 150]
+tiled = gatun_sample.screenshot_rgb(view, os.path.join(scratch, "gatun-volume-tiled.png"))
+view.ViewSize = [400, 300]
+tiles = gatun_sample.compare(tiled, whole)
+print("Gatun Volume, a 400x300 screenshot of a 200x150 view (2x2 tiles) vs of a 400x300 view: "
+      + gatun_sample.describe(tiles))
+assert max(tiles["pixel"]) <= 1, "the tiled screenshot differs by %d levels" % max(tiles["pixel"])
 
 # The same scene with VTK's vtkUnstructuredGridVolumeRayCastMapper: ParaView 5.11 registers it
 # as "Bunyk ray cast" (vtkSIUnstructuredGridVolumeRepresentationProxy, sub-proxy

@@ -289,6 +289,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   cam.width = 14;
   cam.height = 11;
+  // Maybe a tile of a larger image, as VTK renders those: the window shifted by up to 3 widths.
+  if (in.ConsumeIntegralInRange<int>(0, 3) == 0)
+    for (double& c : cam.windowCenter) c = 6 * (in.ConsumeProbability<double>() - 0.5);
   // Maybe far from the origin, with cells of about one unit (double coordinates: 1e9 leaves
   // them seven decimal digits).
   const int far = in.ConsumeIntegralInRange<int>(0, 5);
@@ -368,8 +371,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     list("position", {cam.position[0], cam.position[1], cam.position[2]});
     list("focalPoint", {cam.focalPoint[0], cam.focalPoint[1], cam.focalPoint[2]});
     list("viewUp", {cam.viewUp[0], cam.viewUp[1], cam.viewUp[2]});
-    std::fprintf(stderr, "  %s, angle %.17g, scale %.17g, near %.17g, far %.17g\n", cam.parallel ? "parallel" : "perspective",
-                 cam.viewAngle, cam.parallelScale, cam.nearClip, cam.farClip);
+    std::fprintf(stderr, "  %s, angle %.17g, scale %.17g, near %.17g, far %.17g, window centre %.17g %.17g\n",
+                 cam.parallel ? "parallel" : "perspective", cam.viewAngle, cam.parallelScale, cam.nearClip,
+                 cam.farClip, cam.windowCenter[0], cam.windowCenter[1]);
     std::fprintf(stderr, "  sample distance %.17g, walker budget %llu bytes\n", ro.sampleDistance, (unsigned long long)budget);
     list("depth", std::vector<double>(ro.depthLimit.begin(), ro.depthLimit.end()));
   }

@@ -161,6 +161,58 @@ TEST(PieceRender, FrustumTest) {
   EXPECT_FALSE(boxMayBeVisible(cam, beyond));
   EXPECT_FALSE(boxMayBeVisible(cam, left));
   EXPECT_TRUE(boxMayBeVisible(cam, straddling));
+  // A window shifted to the right by its width (window centre 2): a box right of the view is
+  // in it, the view's own middle is not.
+  const double right[6] = {1.5, 2.5, -0.1, 0.1, -0.1, 0.1};
+  Camera shifted = cam;
+  shifted.windowCenter[0] = 2;
+  EXPECT_FALSE(boxMayBeVisible(cam, right));
+  EXPECT_TRUE(boxMayBeVisible(shifted, right));
+  EXPECT_FALSE(boxMayBeVisible(shifted, inside));
+}
+
+/// An image rendered in nx x ny tiles, as VTK renders an image larger than its window: each tile
+/// a camera with the tile's size, the view narrowed ny times (the vertical angle's tangent, or
+/// the parallel scale) and the window centre on the tile. Put together, the tiles are the
+/// image rendered whole (their pixel centres are the same rays, to the caster's jitter of a
+/// millionth of a pixel), also where the pieces outside a tile are culled.
+TEST(PieceRender, TilesWithWindowCentresMakeTheWholeImage) {
+  const Mesh m = warpedLattice();
+  for (uint32_t pieces : {1u, 8u})
+    for (bool parallel : {false, true}) {
+      const Camera whole = oblique(parallel);
+      const std::vector<uint8_t> bytes = encodeIn(m, pieces);
+      const FileRun ref = render(bytes, whole);
+      uint64_t culled = 0; // pieces no tile needed, over the tilings
+      for (const auto& [nx, ny] : {std::pair<int, int>{2, 2}, {3, 1}, {1, 4}}) {
+        SCOPED_TRACE(std::to_string(pieces) + " pieces, " + (parallel ? "parallel, " : "perspective, ") +
+                     std::to_string(nx) + " x " + std::to_string(ny) + " tiles");
+        const int w = whole.width / nx, h = whole.height / ny;
+        Image tiled{whole.width, whole.height, std::vector<float>(ref.image.rgba.size(), -1.f)};
+        for (int ty = 0; ty < ny; ++ty)
+          for (int tx = 0; tx < nx; ++tx) {
+            Camera tile = whole;
+            tile.width = w;
+            tile.height = h;
+            if (parallel) tile.parallelScale = whole.parallelScale / ny;
+            else tile.viewAngle = 2 * std::atan(std::tan(0.5 * whole.viewAngle * M_PI / 180) / ny) * 180 / M_PI;
+            tile.windowCenter[0] = 2 * tx - (nx - 1);
+            tile.windowCenter[1] = 2 * ty - (ny - 1);
+            const FileRun run = render(bytes, tile);
+            EXPECT_EQ(run.counters.total.raysDropped, 0u);
+            culled += run.counters.piecesCulled;
+            for (int j = 0; j < h; ++j)
+              for (int i = 0; i < w; ++i)
+                for (int c = 0; c < 4; ++c)
+                  tiled.rgba[(size_t(ty * h + j) * whole.width + size_t(tx * w + i)) * 4 + c] =
+                    run.image.rgba[(size_t(j) * w + i) * 4 + c];
+          }
+        const ImageErrors e = compareImages(tiled, ref.image);
+        EXPECT_EQ(e.nonFinite, 0u);
+        EXPECT_LE(e.maxAbsAll, 1e-5) << e.levels();
+      }
+      if (pieces > 1) EXPECT_GT(culled, 0u); // some tiles see only some pieces: culling is tested
+    }
 }
 
 TEST(PieceRender, VersionOneFileRendersAsRenderStream) {

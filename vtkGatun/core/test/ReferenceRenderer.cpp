@@ -469,7 +469,8 @@ Bins binTets(const ReferenceScene& scene, const Camera& cam) {
           x /= dz * tanH * aspect;
           y /= dz * tanH;
         }
-        const double px = (x + 1) * 0.5 * W - 0.5, py = (y + 1) * 0.5 * H - 0.5;
+        const double px = (x - cam.windowCenter[0] + 1) * 0.5 * W - 0.5;
+        const double py = (y - cam.windowCenter[1] + 1) * 0.5 * H - 0.5;
         xlo = std::min(xlo, px); xhi = std::max(xhi, px);
         ylo = std::min(ylo, py); yhi = std::max(yhi, py);
       }

@@ -16,6 +16,10 @@ namespace gatun {
 /// j = 0 is the bottom row; viewAngle is the full vertical angle in degrees (perspective);
 /// parallelScale is half the viewport height in world units (parallel). Rays start at the near
 /// plane and end at the far plane (distances along the view direction from the position).
+/// windowCenter is vtkCamera's: the image is the window of the view shifted by it, in units of
+/// half the window (x right, y up): pixel (i, j)'s normalized coordinates are
+/// (2 (i + 0.5) / width - 1 + windowCenter[0], 2 (j + 0.5) / height - 1 + windowCenter[1]).
+/// VTK renders an image larger than the window in tiles this way (ParaView's screenshots).
 struct Camera {
   double position[3] = {0, 0, 1};
   double focalPoint[3] = {0, 0, 0};
@@ -25,6 +29,7 @@ struct Camera {
   double parallelScale = 1.0;
   double nearClip = 1e-3, farClip = 1e3;
   int width = 256, height = 256;
+  double windowCenter[2] = {0, 0};
 };
 
 /// A ray through a pixel centre: origin on the near plane, unit direction, and the parameter
@@ -47,8 +52,8 @@ public:
 private:
   /// The perspective direction through pixel (i, j) before normalization; returns its length.
   double direction(int i, int j, double d[3]) const;
-  double X(int i) const { return 2.0 * (i + 0.5) / Cam.width - 1.0; }
-  double Y(int j) const { return 2.0 * (j + 0.5) / Cam.height - 1.0; }
+  double X(int i) const { return 2.0 * (i + 0.5) / Cam.width - 1.0 + Cam.windowCenter[0]; }
+  double Y(int j) const { return 2.0 * (j + 0.5) / Cam.height - 1.0 + Cam.windowCenter[1]; }
   Camera Cam;
   double F[3], R[3], U[3]; // view direction, right, up (orthonormal)
   double Aspect, Tan = 0;  // width / height; tan(half the view angle) in perspective

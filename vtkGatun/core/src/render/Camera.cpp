@@ -65,7 +65,7 @@ Status checkCamera(const Camera& c) {
   auto bad = [](const std::string& why) { return Status(StatusCode::InvalidArgument, "invalid camera: " + why); };
   const double values[] = {c.position[0],   c.position[1],   c.position[2],  c.focalPoint[0], c.focalPoint[1],
                            c.focalPoint[2], c.viewUp[0],     c.viewUp[1],    c.viewUp[2],     c.viewAngle,
-                           c.parallelScale, c.nearClip,      c.farClip};
+                           c.parallelScale, c.nearClip,      c.farClip,      c.windowCenter[0], c.windowCenter[1]};
   for (double v : values)
     if (!std::isfinite(v)) return bad("a value is not finite");
   double f[3] = {c.focalPoint[0] - c.position[0], c.focalPoint[1] - c.position[1], c.focalPoint[2] - c.position[2]};
@@ -126,8 +126,10 @@ ViewFrame::ViewFrame(const Camera& cam) : width(cam.width), height(cam.height) {
   SY = half;
   Xs.resize(size_t(std::max(0, cam.width)));
   Ys.resize(size_t(std::max(0, cam.height)));
-  for (int i = 0; i < cam.width; ++i) Xs[size_t(i)] = (2.0 * (i + 0.5 + kJitterX) / cam.width - 1.0) * SX;
-  for (int j = 0; j < cam.height; ++j) Ys[size_t(j)] = (2.0 * (j + 0.5 + kJitterY) / cam.height - 1.0) * SY;
+  CX = cam.windowCenter[0];
+  CY = cam.windowCenter[1];
+  for (int i = 0; i < cam.width; ++i) Xs[size_t(i)] = (2.0 * (i + 0.5 + kJitterX) / cam.width - 1.0 + CX) * SX;
+  for (int j = 0; j < cam.height; ++j) Ys[size_t(j)] = (2.0 * (j + 0.5 + kJitterY) / cam.height - 1.0 + CY) * SY;
 }
 
 bool ViewFrame::toPixel(const double c[3], double& px, double& py) const {
@@ -137,8 +139,8 @@ bool ViewFrame::toPixel(const double c[3], double& px, double& py) const {
     x /= c[2];
     y /= c[2];
   }
-  px = (x + 1) * 0.5 * width;
-  py = (y + 1) * 0.5 * height;
+  px = (x - CX + 1) * 0.5 * width;
+  py = (y - CY + 1) * 0.5 * height;
   return true;
 }
 

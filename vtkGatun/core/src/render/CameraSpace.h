@@ -87,6 +87,7 @@ private:
   double Eye[3], Shift[3], R[3], U[3], F[3]; // the camera's position, the eye's move from it
   bool Parallel = false;
   double Near = 0, SX = 1, SY = 1; // half extents of the view at depth 1 (perspective) or 0
+  double CX = 0, CY = 0;           // the window's centre (Camera::windowCenter), in those units
   std::vector<double> Xs, Ys;
 };
 

@@ -102,14 +102,16 @@ bool boxMayBeVisible(const Camera& c, const double b[6]) {
     const double p[3] = {b[corner & 1], b[2 + ((corner >> 1) & 1)], b[4 + ((corner >> 2) & 1)]};
     const double q[3] = {p[0] - c.position[0], p[1] - c.position[1], p[2] - c.position[2]};
     const double x = dot(q, r), y = dot(q, u), z = dot(q, f);
-    const double halfW = (c.parallel ? c.parallelScale : z * t) * aspect * marginX;
-    const double halfH = (c.parallel ? c.parallelScale : z * t) * marginY;
+    const double w = (c.parallel ? c.parallelScale : z * t) * aspect, h = c.parallel ? c.parallelScale : z * t;
+    // The window, shifted by its centre: [(cx - 1) w, (cx + 1) w] across, the margin outside it.
+    const double x0 = (c.windowCenter[0] - marginX) * w, x1 = (c.windowCenter[0] + marginX) * w;
+    const double y0 = (c.windowCenter[1] - marginY) * h, y1 = (c.windowCenter[1] + marginY) * h;
     out[0] = out[0] && z < c.nearClip;
     out[1] = out[1] && z > c.farClip;
-    out[2] = out[2] && x < -halfW;
-    out[3] = out[3] && x > halfW;
-    out[4] = out[4] && y < -halfH;
-    out[5] = out[5] && y > halfH;
+    out[2] = out[2] && x < x0;
+    out[3] = out[3] && x > x1;
+    out[4] = out[4] && y < y0;
+    out[5] = out[5] && y > y1;
   }
   return !std::any_of(out, out + 6, [](bool o) { return o; });
 }
