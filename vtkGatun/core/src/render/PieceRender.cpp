@@ -102,7 +102,7 @@ bool boxMayBeVisible(const Camera& c, const double b[6]) {
     const double p[3] = {b[corner & 1], b[2 + ((corner >> 1) & 1)], b[4 + ((corner >> 2) & 1)]};
     const double q[3] = {p[0] - c.position[0], p[1] - c.position[1], p[2] - c.position[2]};
     const double x = dot(q, r), y = dot(q, u), z = dot(q, f);
-    const double w = (c.parallel ? c.parallelScale : z * t) * aspect, h = c.parallel ? c.parallelScale : z * t;
+    const double h = c.parallel ? c.parallelScale : z * t, w = h * aspect; // half the window
     // The window, shifted by its centre: [(cx - 1) w, (cx + 1) w] across, the margin outside it.
     const double x0 = (c.windowCenter[0] - marginX) * w, x1 = (c.windowCenter[0] + marginX) * w;
     const double y0 = (c.windowCenter[1] - marginY) * h, y1 = (c.windowCenter[1] + marginY) * h;
